@@ -1,0 +1,1 @@
+"""spaceflight.control layer."""

@@ -1,0 +1,1 @@
+"""spaceflight.environment layer."""

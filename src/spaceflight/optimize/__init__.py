@@ -1,0 +1,1 @@
+"""spaceflight.optimize layer."""
