@@ -29,3 +29,72 @@ to scalar-first formats).
 Angles are radians and lengths metres inside the package; degrees and kilometres live
 only in case files and output column names.
 """
+
+from spaceflight.frames.dcm import check_dcm, rot1, rot2, rot3
+from spaceflight.frames.earth import (
+    OMEGA_EARTH_WGS84,
+    dcm_EI,
+    dcm_LE,
+    dcm_LE_enu,
+    earth_fixed_to_inertial,
+    earth_rotation_angle,
+    inertial_to_earth_fixed,
+)
+from spaceflight.frames.euler import (
+    EULER_SEQUENCES,
+    EulerSingularityError,
+    dcm_to_euler,
+    euler_angle_rates,
+    euler_rates_matrix,
+    euler_rates_matrix_inverse,
+    euler_to_dcm,
+)
+from spaceflight.frames.quaternion import (
+    check_unit_quaternion,
+    dcm_to_q,
+    q_conjugate,
+    q_dot,
+    q_from_axis_angle,
+    q_kinematics_matrix,
+    q_multiply,
+    q_normalize,
+    q_rotate_vector,
+    q_to_axis_angle,
+    q_to_dcm,
+)
+from spaceflight.frames.states import CartesianState, OrbitalElements, SphericalState
+
+__all__ = [
+    "EULER_SEQUENCES",
+    "OMEGA_EARTH_WGS84",
+    "CartesianState",
+    "EulerSingularityError",
+    "OrbitalElements",
+    "SphericalState",
+    "check_dcm",
+    "check_unit_quaternion",
+    "dcm_EI",
+    "dcm_LE",
+    "dcm_LE_enu",
+    "dcm_to_euler",
+    "dcm_to_q",
+    "earth_fixed_to_inertial",
+    "earth_rotation_angle",
+    "euler_angle_rates",
+    "euler_rates_matrix",
+    "euler_rates_matrix_inverse",
+    "euler_to_dcm",
+    "inertial_to_earth_fixed",
+    "q_conjugate",
+    "q_dot",
+    "q_from_axis_angle",
+    "q_kinematics_matrix",
+    "q_multiply",
+    "q_normalize",
+    "q_rotate_vector",
+    "q_to_axis_angle",
+    "q_to_dcm",
+    "rot1",
+    "rot2",
+    "rot3",
+]

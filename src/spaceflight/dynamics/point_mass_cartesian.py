@@ -1,0 +1,115 @@
+"""3-DoF point-mass equations of motion in Earth-fixed Cartesian coordinates.
+
+State (:data:`LAYOUT`): Earth-fixed position ``r_E`` [m], Earth-relative velocity ``v_E``
+[m/s] (both in the rotating Earth-fixed frame E) and mass [kg]. Free of the spherical
+form's singularities at the poles and in vertical flight. The lift direction is built
+from the velocity and the local geocentric vertical, so the bank angle itself is
+undefined (lift direction degenerate) only in exactly vertical flight.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import casadi as ca
+
+from spaceflight.dynamics.layout import StateLayout
+from spaceflight.dynamics.point_mass_model import (
+    PointMassModel,
+    aerodynamic_forces,
+    flight_conditions,
+    propulsive_force,
+)
+
+Expression = Any
+
+LAYOUT = StateLayout(
+    names=("x_E", "y_E", "z_E", "vx_E", "vy_E", "vz_E", "mass"),
+    units=("m", "m", "m", "m/s", "m/s", "m/s", "kg"),
+)
+
+
+def _local_axes(r_E: Expression) -> tuple[Expression, Expression, Expression, Expression, Expression]:
+    """Geocentric up, east, north unit vectors (in E), latitude and longitude."""
+    radius = ca.norm_2(r_E)
+    lat = ca.asin(r_E[2] / radius)
+    lon = ca.atan2(r_E[1], r_E[0])
+    up = r_E / radius
+    east = ca.vertcat(-ca.sin(lon), ca.cos(lon), 0.0)
+    north = ca.vertcat(-ca.sin(lat) * ca.cos(lon), -ca.sin(lat) * ca.sin(lon), ca.cos(lat))
+    return up, east, north, lat, lon
+
+
+def conditions(model: PointMassModel, time: Expression, x: Expression, p: Expression) -> dict:
+    """Flight conditions of a Cartesian state, with the same keys as the spherical form.
+
+    The geometric outputs (latitude, longitude, flight-path angle, heading) are computed
+    from ``r_E`` and ``v_E`` for guidance and output only; the equations of motion do not
+    use them.
+    """
+    r_E, v_E = x[0:3], x[3:6]
+    radius = ca.norm_2(r_E)
+    speed = ca.norm_2(v_E)
+    up, east, north, lat, lon = _local_axes(r_E)
+    c = flight_conditions(model, radius, lat, speed, p)
+    c.update(
+        time=time, radius=radius, longitude=lon, latitude=lat,
+        flight_path_angle=ca.asin(ca.dot(v_E, up) / speed),
+        heading=ca.atan2(ca.dot(v_E, east), ca.dot(v_E, north)),
+        mass=x[6], r_E=r_E, v_E=v_E,
+    )
+    return c
+
+
+def derivative(
+    model: PointMassModel,
+    cond: dict[str, Expression],
+    angle_of_attack: Expression,
+    bank_angle: Expression,
+    p: Expression,
+) -> tuple[Expression, dict[str, Expression]]:
+    """State derivative in the rotating Earth-fixed frame.
+
+    .. math::
+
+        \\dot{\\mathbf r}_E = \\mathbf v_E, \\qquad
+        \\dot{\\mathbf v}_E = \\frac{\\mathbf F_{aero} + \\mathbf F_T}{m} + \\mathbf g(\\mathbf r_E)
+            - 2\\boldsymbol\\omega\\times\\mathbf v_E
+            - \\boldsymbol\\omega\\times(\\boldsymbol\\omega\\times\\mathbf r_E)
+
+    with :math:`\\boldsymbol\\omega = \\Omega_E\\hat{\\mathbf z}`. Drag opposes
+    :math:`\\hat{\\mathbf v}`; lift lies along
+    :math:`\\cos\\sigma\\,\\hat{\\mathbf n} + \\sin\\sigma\\,\\hat{\\mathbf e}_r`, where
+    :math:`\\hat{\\mathbf e}_r = \\hat{\\mathbf v}\\times\\hat{\\mathbf r}/|\\cdot|` points to
+    the right of the velocity and :math:`\\hat{\\mathbf n} = \\hat{\\mathbf e}_r\\times
+    \\hat{\\mathbf v}` is the lift direction at zero bank; thrust lies in the plane of
+    :math:`\\hat{\\mathbf v}` and the lift at angle :math:`\\alpha` from the velocity.
+
+    References
+    ----------
+    Tewari, *Atmospheric and Space Flight Dynamics*, Birkhaeuser 2007, sec. 4.2 (motion
+    relative to a rotating planet); Vallado (2013), sec. 3.7 (rotating frames).
+    """
+    r_E, v_E, m = cond["r_E"], cond["v_E"], cond["mass"]
+    speed = cond["speed"]
+    omega = ca.vertcat(0.0, 0.0, model.rotation_rate)
+    aero = aerodynamic_forces(model, cond, angle_of_attack, p)
+    thrust, mass_flow = propulsive_force(model, cond["time"], cond)
+
+    v_hat = v_E / speed
+    side = ca.cross(v_hat, r_E / cond["radius"])
+    right = side / ca.sqrt(ca.dot(side, side) + 1e-300)
+    lift_zero_bank = ca.cross(right, v_hat)
+    lift_dir = ca.cos(bank_angle) * lift_zero_bank + ca.sin(bank_angle) * right
+    force = (
+        (thrust * ca.cos(angle_of_attack) - aero["drag"]) * v_hat
+        + (aero["lift"] + thrust * ca.sin(angle_of_attack)) * lift_dir
+    )
+    accel = (
+        force / m
+        + model.gravity.acceleration(r_E)
+        - 2.0 * ca.cross(omega, v_E)
+        - ca.cross(omega, ca.cross(omega, r_E))
+    )
+    xdot = ca.vertcat(v_E, accel, -mass_flow)
+    return xdot, dict(aero, thrust=thrust, mass_flow=mass_flow)

@@ -1,0 +1,360 @@
+"""Read, validate and write TOML case files.
+
+A case file is TOML with the top-level keys ``kind`` (selects the case model, see
+:mod:`spaceflight.io.kinds`), ``name`` and ``description``, then sections. Dimensional
+values are quantity strings (``"120 km"``, ``"51.5 deg"``) converted to SI by
+:mod:`spaceflight.io.case_convert` before pydantic validates the model. Every problem is
+reported as a :class:`~spaceflight.io.errors.CaseError` naming the key, the value given
+and what is allowed; pydantic's own errors never reach the user.
+
+A case is either a path to a ``.toml`` file or the name of a case shipped in
+``spaceflight/cases/<name>.toml``.
+"""
+
+from __future__ import annotations
+
+import copy
+import re
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any, TypeVar
+
+from pydantic import BaseModel, ValidationError
+
+from spaceflight.io.case_convert import convert_case_data
+from spaceflight.io.errors import NO_VALUE, CaseError, CaseIssue
+from spaceflight.io.kinds import model_class_for
+from spaceflight.io.toml_writer import dumps
+from spaceflight.io.validation import issues_from_validation_error, related
+
+__all__ = [
+    "LoadedCase",
+    "apply_overrides",
+    "case_to_toml",
+    "list_cases",
+    "load_case",
+    "parse_case",
+    "parse_toml",
+    "read_case",
+    "shipped_case_names",
+    "validate_case",
+    "write_case",
+]
+
+ModelT = TypeVar("ModelT", bound=BaseModel)
+
+_CASES_PACKAGE = "spaceflight"
+_CASES_FOLDER = "cases"
+_PATH_PART = re.compile(r"^([^\[\]]+)((?:\[\d+\])*)$")
+
+
+@dataclass(frozen=True)
+class LoadedCase:
+    """A validated case together with the raw dictionary it was read from.
+
+    Attributes
+    ----------
+    model : pydantic.BaseModel
+        The validated case model (SI floats inside).
+    raw : dict
+        The TOML dictionary as written (quantity strings with their units); modify a
+        copy and write it back with :func:`write_case`.
+    source : str
+        Display name of the case file (``"hermes-aoa-bank.toml"`` or the path given).
+    path : pathlib.Path or None
+        The file read, when it is a file on disk.
+    """
+
+    model: BaseModel
+    raw: dict[str, Any]
+    source: str
+    path: Path | None = None
+
+
+def _cases_dir() -> Any:
+    return resources.files(_CASES_PACKAGE).joinpath(_CASES_FOLDER)
+
+
+def shipped_case_names() -> list[str]:
+    """Names of the cases shipped in ``spaceflight/cases``, sorted."""
+    folder = _cases_dir()
+    if not folder.is_dir():
+        return []
+    return sorted(
+        entry.name[: -len(".toml")] for entry in folder.iterdir() if entry.name.endswith(".toml")
+    )
+
+
+def list_cases() -> list[tuple[str, str]]:
+    """The shipped cases as ``(name, description)`` pairs, sorted by name.
+
+    Returns
+    -------
+    list of tuple of str
+        Each shipped case's file name (without ``.toml``) and its ``description`` (the
+        first line; ``""`` when missing, or the read error when the file is invalid TOML).
+    """
+    out = []
+    for name in shipped_case_names():
+        text = _cases_dir().joinpath(f"{name}.toml").read_text(encoding="utf-8")
+        try:
+            description = str(tomllib.loads(text).get("description", ""))
+        except tomllib.TOMLDecodeError as error:
+            description = f"(invalid TOML: {error})"
+        out.append((name, description.strip().splitlines()[0] if description.strip() else ""))
+    return out
+
+
+def _resolve(name_or_path: str | Path) -> tuple[str, str, Path | None]:
+    """Return ``(text, source, path)`` of a case file given by path or shipped name."""
+    candidate = Path(name_or_path)
+    as_text = str(name_or_path)
+    looks_like_path = isinstance(name_or_path, Path) or as_text.endswith(".toml") or any(
+        sep in as_text for sep in ("/", "\\")
+    )
+    if not looks_like_path and as_text in shipped_case_names():
+        entry = _cases_dir().joinpath(f"{as_text}.toml")
+        return entry.read_text(encoding="utf-8"), f"{as_text}.toml", None
+    if candidate.is_file():
+        return candidate.read_text(encoding="utf-8"), as_text, candidate
+    shipped = ", ".join(shipped_case_names()) or "(none)"
+    what = "no such file" if looks_like_path else "not a file and not a shipped case"
+    raise CaseError("", NO_VALUE, f"{what}; shipped cases: {shipped}", source=as_text)
+
+
+def parse_toml(text: str, source: str = "<string>") -> dict[str, Any]:
+    """Parse TOML text, turning a syntax error into a :class:`CaseError`.
+
+    Parameters
+    ----------
+    text : str
+        The TOML document.
+    source : str, optional
+        Name used in error messages.
+
+    Returns
+    -------
+    dict
+        The parsed document.
+
+    Raises
+    ------
+    CaseError
+        If the text is not valid TOML (the message gives the line and column).
+    """
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise CaseError("", NO_VALUE, f"invalid TOML: {error}", source=source) from None
+
+
+def parse_case(data: Mapping[str, Any], source: str = "<dict>") -> BaseModel:
+    """Validate a raw case dictionary and return its case model.
+
+    Parameters
+    ----------
+    data : mapping
+        The case as read from TOML: ``kind``, ``name``, ``description`` and sections,
+        dimensional values as quantity strings.
+    source : str, optional
+        Name of the case file, for error messages.
+
+    Returns
+    -------
+    pydantic.BaseModel
+        The validated case model of the kind ``data["kind"]``, SI floats inside.
+
+    Raises
+    ------
+    CaseError
+        Listing every problem found: unknown kind or key, missing unit, wrong dimension,
+        unknown union tag, missing required key, a value out of its allowed range.
+    """
+    if not isinstance(data, Mapping):
+        raise CaseError("", data, "expected a table of case keys", source=source)
+    try:
+        model_class = model_class_for(data.get("kind", NO_VALUE))
+    except CaseError as error:
+        raise error.with_source(source) from None
+    return validate_case(model_class, data, source)
+
+
+def validate_case(
+    model_class: type[ModelT], data: Mapping[str, Any], source: str = "<dict>"
+) -> ModelT:
+    """Convert the quantities of ``data`` to SI and validate it as ``model_class``.
+
+    Parameters
+    ----------
+    model_class : type of pydantic.BaseModel
+        The case model (or any case-model section) to validate against.
+    data : mapping
+        Raw dictionary, dimensional values as quantity strings.
+    source : str, optional
+        Name of the case file, for error messages.
+
+    Returns
+    -------
+    pydantic.BaseModel
+        The validated ``model_class`` instance.
+
+    Raises
+    ------
+    CaseError
+        Listing every problem found (see :func:`parse_case`).
+    """
+    prepared = dict(data)
+    for key in ("kind", "description"):
+        if key not in model_class.model_fields:
+            prepared.pop(key, None)
+    conversion = convert_case_data(model_class, prepared)
+    issues: list[CaseIssue] = list(conversion.issues)
+    try:
+        model = model_class.model_validate(conversion.data)
+    except ValidationError as error:
+        reported = [issue.key_path for issue in issues]
+        for issue in issues_from_validation_error(
+            error, conversion.data, data, conversion.si_units
+        ):
+            if not related(issue.key_path, reported):
+                issues.append(issue)
+        model = None
+    if issues:
+        raise CaseError.from_issues(issues, source)
+    return model  # type: ignore[return-value]
+
+
+def read_case(name_or_path: str | Path) -> LoadedCase:
+    """Read and validate a case, keeping the raw dictionary for writing it back.
+
+    Parameters
+    ----------
+    name_or_path : str or pathlib.Path
+        A path to a ``.toml`` case file, or the name of a shipped case
+        (see :func:`list_cases`).
+
+    Returns
+    -------
+    LoadedCase
+        The validated model, the raw dictionary, the source name and path.
+
+    Raises
+    ------
+    CaseError
+        If the file does not exist, is not valid TOML, or does not validate.
+    """
+    text, source, path = _resolve(name_or_path)
+    raw = parse_toml(text, source)
+    return LoadedCase(model=parse_case(raw, source), raw=raw, source=source, path=path)
+
+
+def load_case(name_or_path: str | Path) -> BaseModel:
+    """Read and validate a case by shipped name or file path (see :func:`read_case`)."""
+    return read_case(name_or_path).model
+
+
+def _split_key_path(key_path: str) -> list[str | int]:
+    parts: list[str | int] = []
+    for piece in key_path.split("."):
+        match = _PATH_PART.match(piece)
+        if match is None:
+            raise ValueError(f"key path {key_path!r}: cannot read part {piece!r}")
+        parts.append(match.group(1))
+        parts += [int(i) for i in re.findall(r"\[(\d+)\]", match.group(2))]
+    return parts
+
+
+def apply_overrides(raw: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
+    """Return a deep copy of ``raw`` with values replaced at dotted key paths.
+
+    Parameters
+    ----------
+    raw : mapping
+        A raw case dictionary.
+    overrides : mapping of str to Any
+        Dotted key path (``"guidance.bank.end_value"``, ``"phases[1].duration"``) to the
+        new raw value (a quantity string such as ``"78.5 deg"``, or a number).
+
+    Returns
+    -------
+    dict
+        The modified copy; ``raw`` is unchanged. Missing intermediate tables are created.
+
+    Raises
+    ------
+    ValueError
+        If a path goes through a value that is not a table or array, or an index is out
+        of range.
+    """
+    out = copy.deepcopy(dict(raw))
+    for key_path, value in overrides.items():
+        parts = _split_key_path(key_path)
+        current: Any = out
+        for position, part in enumerate(parts[:-1]):
+            nxt = parts[position + 1]
+            if isinstance(part, int):
+                if not isinstance(current, list) or part >= len(current):
+                    raise ValueError(f"override {key_path!r}: no array element [{part}]")
+                current = current[part]
+            else:
+                if not isinstance(current, dict):
+                    raise ValueError(f"override {key_path!r}: {part!r} is not inside a table")
+                current = current.setdefault(part, [] if isinstance(nxt, int) else {})
+        last = parts[-1]
+        if isinstance(last, int):
+            if not isinstance(current, list) or last >= len(current):
+                raise ValueError(f"override {key_path!r}: no array element [{last}]")
+        elif not isinstance(current, dict):
+            raise ValueError(f"override {key_path!r}: {last!r} is not inside a table")
+        current[last] = value
+    return out
+
+
+def case_to_toml(raw: Mapping[str, Any], overrides: Mapping[str, Any] | None = None) -> str:
+    """Write a raw case dictionary (with optional overrides) as TOML text.
+
+    Parameters
+    ----------
+    raw : mapping
+        A raw case dictionary (for example :attr:`LoadedCase.raw`).
+    overrides : mapping of str to Any, optional
+        Dotted key path to new raw value, applied with :func:`apply_overrides`.
+
+    Returns
+    -------
+    str
+        TOML text that :func:`parse_toml` reads back to the (overridden) dictionary.
+    """
+    data = apply_overrides(raw, overrides or {})
+    ordered = {k: data[k] for k in ("kind", "name", "description") if k in data}
+    ordered.update({k: v for k, v in data.items() if k not in ordered})
+    return dumps(ordered)
+
+
+def write_case(
+    path: str | Path, raw: Mapping[str, Any], overrides: Mapping[str, Any] | None = None
+) -> Path:
+    """Write a raw case dictionary (with optional overrides) to a TOML case file.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        File to write; its parent folders are created.
+    raw : mapping
+        A raw case dictionary.
+    overrides : mapping of str to Any, optional
+        Dotted key path to new raw value.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
+    target = Path(path)
+    text = case_to_toml(raw, overrides)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    target.write_text(text, encoding="utf-8")
+    return target

@@ -1,0 +1,231 @@
+"""Case model of the ISEE-3 attitude studies (seed 002, Sec. 6.2-6.4): ``kind = "attitude"``.
+
+One model, :class:`AttitudeCase`, with ``mode``:
+
+``"simulate"``
+    One rigid-body run (Figs. 5, 6), with PID control when ``[control]`` is given
+    (Sec. 6.3) or with a spring-mass-damper when ``[damper]`` is given (Fig. 12).
+``"spin-sweep"``
+    Time for the spin axis to leave the ecliptic normal by ``[sweep] threshold_angle``
+    against spin rate (Fig. 7).
+``"pid-sweep"``
+    Time to 1/10 amplitude, largest stable integral gain and control effort over a grid
+    of (kd, ki) (Figs. 8-10).
+``"damper-orientation"``
+    Final nutation angle against damper orientation (Fig. 13).
+
+Runner: :func:`spaceflight.simulate.attitude.run_attitude_case` (the sweeps dispatch
+to :mod:`spaceflight.analysis.attitude_sweeps` through the API layer).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal
+
+import numpy as np
+from pydantic import Field, field_validator, model_validator
+
+from spaceflight.frames.quaternion import check_unit_quaternion
+from spaceflight.mission.quantity import (
+    AngleList,
+    AngularRate,
+    CaseModel,
+    Length,
+    LengthList,
+    Mass,
+    Time,
+    Torque,
+    Unit,
+)
+from spaceflight.vehicle.mass_properties import check_inertia
+
+__all__ = [
+    "AttitudeCase",
+    "ControlSection",
+    "DamperSection",
+    "EnvironmentSection",
+    "InitialSection",
+    "SimulationSection",
+    "SpacecraftSection",
+    "SweepSection",
+]
+
+InertiaList = Annotated[list[float], Unit("kg*m**2")]
+AngularRateList = Annotated[list[float], Unit("rad/s")]
+ProportionalGain = Annotated[float, Unit("N*m/rad")]
+IntegralGain = Annotated[float, Unit("N*m/(rad*s)")]
+DerivativeGain = Annotated[float, Unit("N*m*s/rad")]
+IntegralGainList = Annotated[list[float], Unit("N*m/(rad*s)")]
+DerivativeGainList = Annotated[list[float], Unit("N*m*s/rad")]
+Stiffness = Annotated[float, Unit("N/m")]
+Damping = Annotated[float, Unit("N*s/m")]
+Speed = Annotated[float, Unit("m/s")]
+
+
+class SpacecraftSection(CaseModel):
+    """Mass properties: ``model = "isee3"`` (built from seed Table 1) or principal
+    ``inertia`` [kg m^2] given directly (``model = "principal"``)."""
+
+    model: Literal["isee3", "principal"] = "isee3"
+    inertia: InertiaList | None = None
+
+    @model_validator(mode="after")
+    def _check(self) -> SpacecraftSection:
+        if self.model == "principal":
+            if self.inertia is None or len(self.inertia) != 3:
+                raise ValueError(
+                    f"spacecraft.inertia must hold 3 principal moments for model = "
+                    f"'principal', got {self.inertia!r}"
+                )
+            check_inertia(self.inertia, "spacecraft.inertia")
+        elif self.inertia is not None:
+            raise ValueError("spacecraft.inertia is only allowed with model = 'principal'")
+        return self
+
+
+class EnvironmentSection(CaseModel):
+    """Torque environment at Sun-Earth L1 (seed eqs. 12, 13)."""
+
+    solar_pressure_torque: Torque = 1e-7
+    solar_pressure_axis_R: list[float] = [0.0, 1.0, 0.0]
+    gravity_gradient: bool = True
+    body_torque_B: Annotated[list[float], Unit("N*m")] = [0.0, 0.0, 0.0]
+    #: spacecraft position relative to L1 in R (default: the seed's halo start, Sec. 6.1)
+    position_from_L1_R: LengthList = [216_767e3, 0.0, 120_000e3]
+    rotating_frame: bool = True
+
+    @field_validator("solar_pressure_axis_R")
+    @classmethod
+    def _axis(cls, v: list[float]) -> list[float]:
+        if len(v) != 3 or not np.linalg.norm(v) > 0:
+            raise ValueError(f"solar_pressure_axis_R must be a non-zero 3-vector, got {v!r}")
+        return v
+
+
+class InitialSection(CaseModel):
+    """Initial attitude of B relative to R and the spin.
+
+    Attitude: 3-1-3 ``euler_313`` = [precession, nutation, spin] (seed eq. 10), or a unit
+    scalar-last ``quaternion`` q_BR (checked, never renormalised).
+    Rate: ``spin_rate`` about ``spin_reference``: ``"body"`` (body 3-axis, seed Sec.
+    6.2), ``"momentum"`` (the angular momentum along the ecliptic normal, so that a
+    tilted body nutates about it, Fig. 12), or ``omega_BI_B`` given explicitly.
+    """
+
+    euler_313: AngleList = [0.0, 0.0, 0.0]
+    quaternion: list[float] | None = None
+    spin_rate: AngularRate = 0.0
+    spin_reference: Literal["body", "momentum"] = "body"
+    omega_BI_B: AngularRateList | None = None
+
+    @field_validator("quaternion")
+    @classmethod
+    def _unit(cls, v: list[float] | None) -> list[float] | None:
+        if v is not None:
+            check_unit_quaternion(v, tolerance=1e-9, name="initial.quaternion")
+        return v
+
+    @field_validator("euler_313")
+    @classmethod
+    def _three(cls, v: list[float]) -> list[float]:
+        if len(v) != 3:
+            raise ValueError(f"initial.euler_313 must hold 3 angles, got {v!r}")
+        return v
+
+
+class SimulationSection(CaseModel):
+    """Duration, output sampling and integrator."""
+
+    duration: Time = Field(gt=0.0)
+    output_interval: Time = Field(default=1.0, gt=0.0)
+    step: Time = Field(default=0.01, gt=0.0)
+    integrator: Literal["rk4", "cvodes"] = "rk4"
+    tolerance: float = Field(default=1e-11, gt=0.0, lt=1e-3)
+
+    @model_validator(mode="after")
+    def _grid(self) -> SimulationSection:
+        if self.step > self.output_interval:
+            raise ValueError(
+                f"simulation.step ({self.step} s) must not exceed output_interval "
+                f"({self.output_interval} s)"
+            )
+        return self
+
+
+class ControlSection(CaseModel):
+    """3-axis PID on the 2-1-3 Euler angles (seed Sec. 6.3)."""
+
+    kp: ProportionalGain = Field(ge=0.0)
+    ki: IntegralGain = Field(ge=0.0)
+    kd: DerivativeGain = Field(ge=0.0)
+    max_torque: Torque | None = Field(default=None, gt=0.0)
+    initial_euler_213: AngleList = [math.radians(1.0)] * 3
+
+    @field_validator("initial_euler_213")
+    @classmethod
+    def _three(cls, v: list[float]) -> list[float]:
+        if len(v) != 3:
+            raise ValueError(f"control.initial_euler_213 must hold 3 angles, got {v!r}")
+        return v
+
+
+class DamperSection(CaseModel):
+    """Spring-mass-damper (seed Sec. 6.4): axis at ``angle_from_2_axis`` from body 2
+    toward body 1 in the 1-2 plane (45 deg: equally inclined to both, the seed's case)."""
+
+    mass: Mass = Field(default=10.0, gt=0.0)
+    damping: Damping = Field(default=150.0, ge=0.0)
+    stiffness: Stiffness = Field(default=1000.0, gt=0.0)
+    #: neutral point (not given in the seed): on the rim of the top face of the cylinder
+    position_B: LengthList = [0.865, 0.0, 0.805]
+    angle_from_2_axis: Annotated[float, Unit("rad")] = math.radians(45.0)
+    initial_displacement: Length = 0.5
+    initial_rate: Speed = 0.0
+
+
+class SweepSection(CaseModel):
+    """Sweep grids. ``spin_rates`` (spin-sweep), ``kd_values``/``ki_values`` (pid-sweep),
+    ``damper_angles`` (damper-orientation)."""
+
+    spin_rates: AngularRateList | None = None
+    threshold_angle: Annotated[float, Unit("rad")] = math.radians(0.01)
+    kd_values: DerivativeGainList | None = None
+    ki_values: IntegralGainList | None = None
+    damper_angles: AngleList | None = None
+    workers: int | None = Field(default=None, ge=1)
+
+
+class AttitudeCase(CaseModel):
+    """An ISEE-3-style attitude case (``kind = "attitude"``)."""
+
+    kind: Literal["attitude"] = "attitude"
+    name: str
+    description: str = ""
+    mode: Literal["simulate", "spin-sweep", "pid-sweep", "damper-orientation"] = "simulate"
+    spacecraft: SpacecraftSection = SpacecraftSection()
+    environment: EnvironmentSection = EnvironmentSection()
+    initial: InitialSection = InitialSection()
+    simulation: SimulationSection
+    control: ControlSection | None = None
+    damper: DamperSection | None = None
+    sweep: SweepSection | None = None
+
+    @model_validator(mode="after")
+    def _sections(self) -> AttitudeCase:
+        if self.control is not None and self.damper is not None:
+            raise ValueError("give either [control] or [damper], not both")
+        needs = {
+            "spin-sweep": ("sweep", "spin_rates"),
+            "pid-sweep": ("sweep", "kd_values"),
+            "damper-orientation": ("sweep", "damper_angles"),
+        }
+        if self.mode in needs:
+            sec, key = needs[self.mode]
+            if self.sweep is None or getattr(self.sweep, key) is None:
+                raise ValueError(f"mode = '{self.mode}' needs [sweep] {key}")
+        if self.mode == "pid-sweep" and (self.control is None or self.sweep.ki_values is None):
+            raise ValueError("mode = 'pid-sweep' needs [control] and [sweep] ki_values")
+        if self.mode == "damper-orientation" and self.damper is None:
+            raise ValueError("mode = 'damper-orientation' needs [damper]")
+        return self

@@ -1,0 +1,161 @@
+"""Initial states of point-mass cases: from orbital elements with an optional de-orbit
+arc to the atmospheric interface (re-entry study Tables 2-4), or a direct spherical state.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy.optimize import brentq
+
+from spaceflight.dynamics.point_mass_model import PointMassModel
+from spaceflight.frames import anomaly
+from spaceflight.frames.earth import inertial_to_earth_fixed
+from spaceflight.frames.spherical import earth_fixed_to_spherical, spherical_to_earth_fixed
+from spaceflight.frames.states import OrbitalElements
+from spaceflight.mission.point_mass import OrbitInitial, PointMassCase, SphericalInitial
+
+
+@dataclass(frozen=True)
+class InitialState:
+    """Earth-relative start of a run (SI, radians).
+
+    ``coast_time`` is the time from the de-orbit burn (or the element epoch) to the
+    start of the run, [s]; ``earth_rotation_angle`` is the Earth rotation angle at the
+    start, [rad]; ``deorbit_delta_v`` the impulsive burn, [m/s] (0 without one).
+    """
+
+    radius: float
+    longitude: float
+    latitude: float
+    speed: float
+    flight_path_angle: float
+    heading: float
+    mass: float
+    altitude: float
+    coast_time: float = 0.0
+    earth_rotation_angle: float = 0.0
+    deorbit_delta_v: float = 0.0
+
+    def state_vector(self, formulation: str) -> np.ndarray:
+        """State vector in the layout of ``formulation`` ("spherical" or "cartesian")."""
+        if formulation == "spherical":
+            return np.array([self.radius, self.longitude, self.latitude, self.speed,
+                             self.flight_path_angle, self.heading, self.mass])
+        r_E, v_E = spherical_to_earth_fixed(self.radius, self.longitude, self.latitude,
+                                            self.speed, self.flight_path_angle, self.heading)
+        return np.concatenate((r_E, v_E, [self.mass]))
+
+    def summary(self) -> dict[str, float]:
+        """The start state with units in the key names, for summary.json."""
+        return {
+            "altitude_m": self.altitude,
+            "latitude_deg": float(np.degrees(self.latitude)),
+            "longitude_deg": float(np.degrees(self.longitude)),
+            "velocity_mps": self.speed,
+            "flight_path_angle_deg": float(np.degrees(self.flight_path_angle)),
+            "heading_deg": float(np.degrees(self.heading)),
+            "coast_time_s": self.coast_time,
+            "deorbit_delta_v_mps": self.deorbit_delta_v,
+        }
+
+
+def _from_inertial(model: PointMassModel, r_I, v_I, t: float, era0: float, mass: float,
+                   coast: float, dv: float) -> InitialState:
+    r_E, v_E = inertial_to_earth_fixed(r_I, v_I, t, era0, model.rotation_rate)
+    radius, lon, lat, speed, gamma, heading = earth_fixed_to_spherical(r_E, v_E)
+    altitude = float(model.shape.altitude(radius, lat))
+    return InitialState(radius, lon, lat, speed, gamma, heading, mass, altitude,
+                        coast, era0 + model.rotation_rate * t, dv)
+
+
+def _altitude_on_orbit(model: PointMassModel, elements: OrbitalElements, nu: float) -> float:
+    r_I = replace(elements, true_anomaly=nu).to_cartesian(model.gravity.mu).position
+    radius = float(np.linalg.norm(r_I))
+    return float(model.shape.altitude(radius, float(np.arcsin(r_I[2] / radius))))
+
+
+def orbit_initial_state(spec: OrbitInitial, model: PointMassModel, mass: float,
+                        earth_rotation_angle: float) -> InitialState:
+    """Start state from classical elements, optionally after a de-orbit burn.
+
+    De-orbit (re-entry study Table 3): an impulsive tangential burn at the elements'
+    position makes it the apoapsis of a transfer ellipse whose periapsis lies
+    ``deorbit_periapsis_altitude`` above the equatorial radius. The vehicle coasts
+    (Keplerian, point-mass gravity) to the first point where its geodetic altitude equals
+    ``interface_altitude``; the run starts there. Without de-orbit the elements'
+    position is the start.
+
+    .. math::
+
+        v_a = \\sqrt{\\frac{2\\mu\\,r_p}{r_a(r_a + r_p)}}, \\qquad
+        r(\\nu) = \\frac{a(1-e^2)}{1 + e\\cos\\nu}
+
+    References
+    ----------
+    Curtis, *Orbital Mechanics for Engineering Students*, 3rd ed., 2014, eqs. 2.45 and
+    6.2-6.3 (vis-viva, Hohmann-type tangential burns); Vallado (2013), sec. 2.2.
+    """
+    mu = model.gravity.mu
+    elements = OrbitalElements(spec.semi_major_axis, spec.eccentricity, spec.inclination,
+                               spec.raan, spec.argument_of_periapsis, spec.true_anomaly)
+    r_p = spec.semi_major_axis * (1.0 - spec.eccentricity)
+    if spec.deorbit_periapsis_altitude is None:
+        if r_p < model.shape.polar_radius and not spec.allow_subsurface_periapsis:
+            raise ValueError(
+                f"initial: the elements' periapsis radius {r_p / 1e3:.1f} km lies below the "
+                f"surface (polar radius {model.shape.polar_radius / 1e3:.1f} km); set "
+                "initial.allow_subsurface_periapsis = true for a suborbital start"
+            )
+        cs = elements.to_cartesian(mu)
+        return _from_inertial(model, cs.position, cs.velocity, 0.0, earth_rotation_angle, mass, 0.0, 0.0)
+    cs = elements.to_cartesian(mu)
+    r_I, v_I = cs.position, cs.velocity
+    r_a = float(np.linalg.norm(r_I))
+    r_p_new = model.shape.equatorial_radius + spec.deorbit_periapsis_altitude
+    if not r_p_new < r_a:
+        raise ValueError(
+            f"initial.deorbit_periapsis_altitude {spec.deorbit_periapsis_altitude / 1e3:.1f} km "
+            f"must put the periapsis below the current radius {r_a / 1e3:.1f} km"
+        )
+    v_apo = np.sqrt(2.0 * mu * r_p_new / (r_a * (r_a + r_p_new)))
+    dv = float(np.linalg.norm(v_I) - v_apo)
+    # The burn point becomes the apoapsis (nu = pi) of the transfer ellipse, so its
+    # argument of latitude u = omega + nu is kept: omega_t = u - pi.
+    e = (r_a - r_p_new) / (r_a + r_p_new)
+    transfer = OrbitalElements(0.5 * (r_a + r_p_new), e, spec.inclination, spec.raan,
+                               spec.argument_of_periapsis + spec.true_anomaly - np.pi, np.pi)
+    h_i = spec.interface_altitude
+    f = lambda nu: _altitude_on_orbit(model, transfer, nu) - h_i  # noqa: E731
+    if f(np.pi) < 0.0:
+        raise ValueError(f"initial.interface_altitude {h_i / 1e3:.1f} km lies above the orbit")
+    if f(2.0 * np.pi) > 0.0:
+        raise ValueError(f"the de-orbit arc never descends to the interface altitude {h_i / 1e3:.1f} km")
+    nu_i = brentq(f, np.pi, 2.0 * np.pi, xtol=1e-13)
+    n = np.sqrt(mu / transfer.semi_major_axis**3)
+    coast = (anomaly.true_to_mean_anomaly(nu_i, e) % (2 * np.pi) - np.pi) / n
+    arrival = replace(transfer, true_anomaly=nu_i).to_cartesian(mu)
+    r_i, v_i = arrival.position, arrival.velocity
+    # inertial frame fixed at the burn: Earth has turned by omega * coast since then
+    return _from_inertial(model, r_i, v_i, coast, earth_rotation_angle, mass, coast, dv)
+
+
+def initial_state(case: PointMassCase, model: PointMassModel) -> InitialState:
+    """The run's start state for a validated case."""
+    spec = case.initial
+    mass = case.vehicle.mass
+    era0 = case.environment.earth_rotation_angle
+    if isinstance(spec, OrbitInitial):
+        return orbit_initial_state(spec, model, mass, era0)
+    assert isinstance(spec, SphericalInitial)
+    radius = _radius_at_altitude(model, spec.altitude, spec.latitude)
+    return InitialState(radius, spec.longitude, spec.latitude, spec.speed, spec.flight_path_angle,
+                        spec.heading, mass, spec.altitude, 0.0, era0, 0.0)
+
+
+def _radius_at_altitude(model: PointMassModel, altitude: float, latitude: float) -> float:
+    """Geocentric radius whose geodetic altitude at geocentric ``latitude`` is ``altitude``."""
+    base = model.shape.equatorial_radius
+    return brentq(lambda r: float(model.shape.altitude(r, latitude)) - altitude,
+                  base + altitude - 50e3, base + altitude + 50e3, xtol=1e-6)

@@ -1,0 +1,241 @@
+"""Case model of a 3-DoF point-mass flight (re-entry, glide, powered ascent).
+
+Every dimensional field holds SI (metres, radians, seconds, kilograms); the case file
+gives quantities with units, converted by :mod:`spaceflight.io.casefile`.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, model_validator
+
+from spaceflight.mission.quantity import (
+    Angle,
+    AngleList,
+    Area,
+    AngularRate,
+    CaseModel,
+    HeatFlux,
+    Length,
+    Mass,
+    Pressure,
+    Speed,
+    Time,
+    Unit,
+)
+
+
+class EnvironmentSpec(CaseModel):
+    """Central body, gravity and atmosphere.
+
+    ``body``: ``"reentry-study"`` (seed 001 Table 1: 6378.135 / 6356.912 km,
+    mu 398602 km^3/s^2, J2 0.0010827), ``"wgs84"`` or ``"sphere"`` (WGS-84 equatorial
+    radius, spherical).
+    """
+
+    body: Literal["reentry-study", "wgs84", "sphere"] = "reentry-study"
+    gravity: Literal["point-mass", "j2", "j2-j4"] = "j2"
+    atmosphere: Literal["us76", "isa", "exponential"] = "us76"
+    rotation_rate: AngularRate = 7.292115e-5
+    earth_rotation_angle: Angle = 0.0
+
+
+class HeatingSpec(CaseModel):
+    """Convective heat-flux law.
+
+    ``power``: :math:`q = C\\rho^n V^m` (the re-entry study's law; C in SI for q in
+    W/m^2); ``sutton-graves``: :math:`q = k\\sqrt{\\rho/R_n}V^3`.
+    """
+
+    law: Literal["power", "sutton-graves"] = "power"
+    coefficient: float = 1.64e-4
+    density_exponent: float = 0.5
+    velocity_exponent: float = 3.0
+    nose_radius: Length | None = None
+
+
+class VehicleSpec(CaseModel):
+    """Vehicle: mass, reference area and aerodynamic database."""
+
+    aerodynamics: Literal["hermes"] = "hermes"
+    mass: Mass = 16000.0
+    reference_area: Area = 73.0
+    reference_length: Length = 10.0
+    aero_interpolation: Literal["linear", "smooth"] = "linear"
+    aero_out_of_range: Literal["clamp", "error"] = "clamp"
+    heating: HeatingSpec = HeatingSpec()
+
+    @model_validator(mode="after")
+    def _positive(self) -> VehicleSpec:
+        for name in ("mass", "reference_area", "reference_length"):
+            if getattr(self, name) <= 0:
+                raise ValueError(f"{name} must be > 0, got {getattr(self, name)} (SI)")
+        return self
+
+
+class OrbitInitial(CaseModel):
+    """Start on an orbit (classical elements), optionally followed by a de-orbit burn.
+
+    With ``deorbit_periapsis_altitude`` set, an impulsive burn at the given true anomaly
+    lowers the periapsis to that altitude (re-entry study Table 3) and the run starts
+    where the descending arc reaches ``interface_altitude``. Without it, the run starts
+    at the elements' own position (re-entry study Table 4).
+    """
+
+    type: Literal["orbit"] = "orbit"
+    semi_major_axis: Length
+    eccentricity: float = Field(ge=0.0, lt=1.0)
+    inclination: Angle
+    raan: Angle
+    argument_of_periapsis: Angle
+    true_anomaly: Angle
+    deorbit_periapsis_altitude: Length | None = None
+    interface_altitude: Length = 120e3
+    allow_subsurface_periapsis: bool = False
+
+
+class SphericalInitial(CaseModel):
+    """Start from an Earth-relative spherical state."""
+
+    type: Literal["spherical"] = "spherical"
+    altitude: Length
+    longitude: Angle
+    latitude: Angle
+    speed: Speed
+    flight_path_angle: Angle
+    heading: Angle
+
+
+class AoaSchedule(CaseModel):
+    """Angle of attack vs Mach table, linear interpolation (re-entry study Table 5)."""
+
+    type: Literal["mach-table"] = "mach-table"
+    mach: list[float]
+    angle_of_attack: AngleList
+    offset: Angle = 0.0
+    scale: float = 1.0
+
+    @model_validator(mode="after")
+    def _increasing(self) -> AoaSchedule:
+        if len(self.mach) != len(self.angle_of_attack) or len(self.mach) < 2:
+            raise ValueError(
+                f"mach has {len(self.mach)} values and angle_of_attack {len(self.angle_of_attack)}: "
+                "they must have the same length, at least 2"
+            )
+        if any(b <= a for a, b in zip(self.mach, self.mach[1:], strict=False)):
+            raise ValueError(f"mach must be strictly increasing, got {self.mach}")
+        return self
+
+
+class BankSpec(CaseModel):
+    """Bank-angle law: constant (``start_value`` only) or linear between two values.
+
+    ``variable`` selects the independent variable and which pair of bounds applies:
+    ``time`` (``start_time``, ``end_time``), ``speed`` (``start_speed``, ``end_speed``)
+    or ``specific_energy`` (``start_energy``, ``end_energy``, [J/kg], energy
+    :math:`V^2/2 - \\mu/r`). Optional reversals keep the heading within
+    ``reversal_deadband`` of a fixed heading or of the bearing to a target point.
+    """
+
+    start_value: Angle = 0.0
+    end_value: Angle | None = None
+    variable: Literal["time", "speed", "specific_energy"] = "time"
+    start_time: Time = 0.0
+    end_time: Time | None = None
+    start_speed: Speed | None = None
+    end_speed: Speed | None = None
+    start_energy: Annotated[float, Unit("J/kg")] | None = None
+    end_energy: Annotated[float, Unit("J/kg")] | None = None
+    reversal_deadband: Angle | None = None
+    reversal_heading: Angle | None = None
+    reversal_target_latitude: Angle | None = None
+    reversal_target_longitude: Angle | None = None
+
+    def bounds(self) -> tuple[float, float]:
+        """``(start, end)`` of the law's variable, SI."""
+        key = {"time": "time", "speed": "speed", "specific_energy": "energy"}[self.variable]
+        start, end = getattr(self, f"start_{key}"), getattr(self, f"end_{key}")
+        return start, end
+
+    @model_validator(mode="after")
+    def _consistent(self) -> BankSpec:
+        if self.end_value is not None and self.end_value != self.start_value:
+            start, end = self.bounds()
+            key = {"time": "time", "speed": "speed", "specific_energy": "energy"}[self.variable]
+            if start is None or end is None or start == end:
+                raise ValueError(
+                    f"a linear bank law in {self.variable} needs distinct start_{key} and "
+                    f"end_{key}, got {start} and {end}"
+                )
+        return self
+
+
+class GuidanceSpec(CaseModel):
+    """Angle-of-attack schedule and bank law."""
+
+    angle_of_attack: AoaSchedule
+    bank: BankSpec = BankSpec()
+
+
+class EventsSpec(CaseModel):
+    """Events that end the phase or are recorded.
+
+    The run ends at the target altitude (``target_reached``), at ground impact, at a
+    skip-out when ``stop_at_skip_out`` is true, or at ``max_time``.
+    """
+
+    target_altitude: Length | None = 10e3
+    target_mach: float | None = 0.85
+    impact_altitude: Length = 0.0
+    skip_out: bool = True
+    stop_at_skip_out: bool = False
+    max_time: Time = 6000.0
+
+
+class ConstraintsSpec(CaseModel):
+    """Monitored path constraints (reported with peak value and time)."""
+
+    heat_flux: HeatFlux | None = None
+    dynamic_pressure: Pressure | None = None
+    load_factor: float | None = None
+
+
+class SimulationSpec(CaseModel):
+    """Equations of motion, integrator and output sampling."""
+
+    formulation: Literal["spherical", "cartesian"] = "spherical"
+    integrator: Literal["dopri5", "rk4"] = "dopri5"
+    rtol: float = Field(default=1e-8, gt=0)
+    atol: float = Field(default=1e-8, gt=0)
+    step: Time = 1.0
+    max_step: Time = 20.0
+    output_step: Time = 1.0
+
+
+class TargetingSpec(CaseModel):
+    """What ``spaceflight target`` may adjust and what it must meet.
+
+    ``free`` names guidance parameters: ``bank_start``, ``bank_end`` [rad],
+    ``aoa_offset`` [rad], ``aoa_scale`` [-]. Bounds are given per parameter in SI.
+    """
+
+    free: list[Literal["bank_start", "bank_end", "aoa_offset", "aoa_scale"]] = ["bank_start", "bank_end"]
+    lower: list[float] | None = None
+    upper: list[float] | None = None
+
+
+class PointMassCase(CaseModel):
+    """A 3-DoF point-mass case: vehicle + environment + initial state + one phase."""
+
+    kind: Literal["point-mass"] = "point-mass"
+    name: str
+    description: str = ""
+    environment: EnvironmentSpec = EnvironmentSpec()
+    vehicle: VehicleSpec = VehicleSpec()
+    initial: Annotated[OrbitInitial | SphericalInitial, Field(discriminator="type")]
+    guidance: GuidanceSpec
+    events: EventsSpec = EventsSpec()
+    constraints: ConstraintsSpec = ConstraintsSpec()
+    simulation: SimulationSpec = SimulationSpec()
+    targeting: TargetingSpec | None = None

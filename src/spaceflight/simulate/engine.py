@@ -1,0 +1,235 @@
+"""The simulation loop: chunks of compiled steps, event location, output sampling."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from spaceflight.simulate.events import EventSpec, crossed, locate
+from spaceflight.simulate.integrators import (
+    IntegratorSettings,
+    chunk_function,
+    single_step_function,
+    step_function,
+)
+from spaceflight.simulate.result import Event
+
+
+@dataclass(frozen=True)
+class OdeSystem:
+    """A closed-loop system ready to integrate.
+
+    Parameters
+    ----------
+    rhs : casadi.Function
+        ``rhs(t, x, p) -> xdot``.
+    events : casadi.Function
+        ``events(t, x, p) -> e`` (one row per entry of ``event_specs``).
+    outputs : casadi.Function
+        ``outputs(t, x, p) -> y`` (one row per entry of ``output_names``).
+    output_names : tuple of str
+        Output column names, with units (``altitude_m``).
+    event_specs : tuple of EventSpec
+    """
+
+    rhs: ca.Function
+    events: ca.Function
+    outputs: ca.Function
+    output_names: tuple[str, ...]
+    event_specs: tuple[EventSpec, ...]
+
+
+@dataclass(frozen=True)
+class Integration:
+    """Raw outcome of :func:`integrate`: accepted points and what happened.
+
+    ``times`` (n,), ``states`` (n, nx) and ``segment`` (n,) give every accepted point;
+    ``parameters[k]`` is the parameter vector in force on segment k (a ``flip`` event
+    starts a new segment). ``failure`` is None or "t = ... s: cause".
+    """
+
+    times: np.ndarray
+    states: np.ndarray
+    segment: np.ndarray
+    parameters: list[np.ndarray]
+    events: list[Event]
+    failure: str | None
+    steps_rejected: int = 0
+    extras: dict = field(default_factory=dict)
+
+
+@dataclass
+class _Compiled:
+    chunk: ca.Function
+    single: ca.Function
+    events_map: ca.Function
+
+
+_CHUNK = 64
+
+
+def _compile(system: OdeSystem, settings: IntegratorSettings) -> _Compiled:
+    step = step_function(system.rhs, settings)
+    return _Compiled(
+        chunk=chunk_function(step, _CHUNK),
+        single=single_step_function(system.rhs),
+        events_map=system.events.map(_CHUNK),
+    )
+
+
+def integrate(
+    system: OdeSystem,
+    x0: np.ndarray,
+    p0: np.ndarray,
+    t_max: float,
+    settings: IntegratorSettings,
+    t0: float = 0.0,
+    progress: Callable[[float], None] | None = None,
+    compiled: _Compiled | None = None,
+) -> Integration:
+    """Integrate ``system`` from ``(t0, x0)`` until a stop event, a failure or ``t_max``.
+
+    Events are checked at every accepted step and located inside it by root finding
+    (:func:`spaceflight.simulate.events.locate`), never by the output step. A non-finite
+    state stops the run as a failure at the last finite point.
+    """
+    c = compiled or _compile(system, settings)
+    tol = np.array([settings.rtol, settings.atol])
+    p = np.asarray(p0, dtype=float).copy()
+    params = [p.copy()]
+    x = np.asarray(x0, dtype=float).copy()
+    t = float(t0)
+    times, states, segs = [t], [x.copy()], [0]
+    specs = system.event_specs
+    e_prev = np.asarray(system.events(t, x, p)).ravel()
+    armed = [s.arm_margin is None for s in specs]
+    events: list[Event] = []
+    failure: str | None = None
+    rejected = 0
+    h = settings.step
+    if not np.all(np.isfinite(x)):
+        failure = f"t = {t:.3f} s: initial state is not finite ({x})"
+    while failure is None:
+        z_all, rec = c.chunk(np.concatenate(([t, h], x)), p, t_max, tol)
+        rec = np.asarray(rec)
+        z_last = np.asarray(z_all[:, -1]).ravel()
+        acc = (rec[-2] > 0.5) & (rec[-1] > 0.0)
+        rejected += int(np.sum(rec[-2] < 0.5))
+        rt, rx = rec[0, acc], rec[1:-2, acc]
+        bad = ~np.all(np.isfinite(rx), axis=0)
+        if bad.any():
+            k_bad = int(np.argmax(bad))
+            rt, rx = rt[:k_bad], rx[:, :k_bad]
+            failure = (f"t = {rt[-1] if rt.size else t:.3f} s: the state became NaN/inf "
+                       "(non-finite right-hand side)")
+        stop_here = None
+        if rt.size:
+            ev = np.asarray(c.events_map(np.pad(rt, (0, _CHUNK - rt.size), mode="edge"),
+                                         np.pad(rx, ((0, 0), (0, _CHUNK - rt.size)), mode="edge"),
+                                         p))[:, : rt.size]
+            column = np.concatenate((e_prev[:, None], ev), axis=1)
+            for k in range(rt.size):
+                hit = None
+                for j, spec in enumerate(specs):
+                    if not armed[j]:
+                        if column[j, k + 1] < -spec.arm_margin:
+                            armed[j] = True
+                        continue
+                    if crossed(spec, column[j, k], column[j, k + 1]):
+                        hit = j
+                        break
+                if hit is not None:
+                    stop_here = (k, hit)
+                    break
+        if stop_here is None and rt.size == 0 and failure is None:
+            h_next = float(z_last[1])
+            if not np.isfinite(h_next) or h_next < 1e-10:
+                failure = (f"t = {t:.3f} s: the step size collapsed to {h_next:.3g} s "
+                           "(non-finite or stiff right-hand side)")
+                break
+        if stop_here is None:
+            times.extend(rt.tolist())
+            states.extend(rx.T.copy())
+            segs.extend([len(params) - 1] * rt.size)
+            if rt.size:
+                e_prev = ev[:, -1]
+                t, x = float(rt[-1]), rx[:, -1].copy()
+            h = float(z_last[1])
+            if progress is not None:
+                progress(t)
+            if failure is None and t >= t_max - 1e-12:
+                events.append(Event("time_limit", t))
+                break
+            continue
+        k, j = stop_here
+        times.extend(rt[:k].tolist())
+        states.extend(rx[:, :k].T.copy())
+        segs.extend([len(params) - 1] * k)
+        t_a, x_a = (float(rt[k - 1]), rx[:, k - 1]) if k > 0 else (t, x)
+        t_e, x_e = locate(c.single, system.events, j, t_a, x_a, p, float(rt[k]) - t_a)
+        times.append(t_e)
+        states.append(x_e)
+        segs.append(len(params) - 1)
+        spec = specs[j]
+        events.append(Event(spec.name, t_e))
+        t, x = t_e, x_e.copy()
+        h = max(float(rt[k]) - t_a, 1e-6)
+        if spec.action == "stop":
+            break
+        if spec.action == "failure":
+            failure = f"t = {t_e:.3f} s: {spec.message or spec.name}"
+            break
+        if spec.action == "flip":
+            p = p.copy()
+            p[spec.flip_index] = -p[spec.flip_index]
+            params.append(p.copy())
+            # the flipped point starts the new segment as well
+            times.append(t_e)
+            states.append(x_e.copy())
+            segs.append(len(params) - 1)
+        e_prev = np.asarray(system.events(t, x, p)).ravel()
+        e_prev[j] = 0.0  # the located crossing must not trigger again from its own root
+        if progress is not None:
+            progress(t)
+    return Integration(
+        times=np.asarray(times), states=np.asarray(states), segment=np.asarray(segs),
+        parameters=params, events=events, failure=failure, steps_rejected=rejected,
+    )
+
+
+def sample(
+    system: OdeSystem,
+    run: Integration,
+    output_step: float,
+    compiled: _Compiled | None = None,
+    settings: IntegratorSettings | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Outputs on a regular grid plus every event time and the final time.
+
+    Each sample is taken by one integrator step from the preceding accepted point, so
+    it carries the integration's own accuracy and the trajectory does not depend on the
+    output grid.
+
+    Returns
+    -------
+    times : numpy.ndarray, shape (n,)
+    outputs : numpy.ndarray, shape (n, n_outputs)
+    """
+    single = compiled.single if compiled else single_step_function(system.rhs)
+    t_first, t_last = run.times[0], run.times[-1]
+    grid = np.arange(t_first, t_last, output_step)
+    grid = np.union1d(grid, [e.time_s for e in run.events] + [t_last])
+    # index of the last accepted point at or before each sample (within its segment)
+    idx = np.searchsorted(run.times, grid, side="right") - 1
+    idx = np.clip(idx, 0, len(run.times) - 1)
+    t_k = run.times[idx]
+    x_k = run.states[idx].T
+    p_k = np.stack([run.parameters[s] for s in run.segment[idx]], axis=1)
+    h = grid - t_k
+    n = grid.size
+    xs = np.asarray(single.map(n)(t_k, x_k, p_k, h))
+    ys = np.asarray(system.outputs.map(n)(grid, xs, p_k))
+    return grid, ys.T

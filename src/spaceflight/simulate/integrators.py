@@ -1,0 +1,161 @@
+"""Integrators compiled as CasADi Functions: Dormand-Prince 5(4) with error control,
+and classical fixed-step RK4.
+
+Each integrator is built from the model's right-hand side ``f(t, x, p) -> xdot`` (a
+``casadi.Function``) as a *step* Function, and many steps are chained inside one
+Function with ``mapaccum`` (:func:`chunk_function`), so a whole stretch of trajectory is
+integrated by one call into CasADi's virtual machine (or compiled C) instead of one
+Python call per step. The same chunk Function is mapped over many parameter sets for
+batches (``Function.map``), so simulation, batches and the optimiser all evaluate the
+one right-hand side.
+
+Step-function signature (all integrators):
+
+``step(z, p, t_end, tol) -> (z_next, record)`` with ``z = [t, h, x...]`` (time [s],
+next step size [s], state), ``tol = [rtol, atol]``, and ``record = [t_next, x_next...,
+accepted, h_taken]``. Steps never cross ``t_end``; at ``t_end`` they become no-ops.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import casadi as ca
+
+IntegratorName = Literal["dopri5", "rk4"]
+
+# Dormand & Prince (1980) 5(4) tableau (Hairer, Norsett & Wanner, Solving ODEs I,
+# 2nd ed., 1993, Table 5.2).
+_C = (0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0)
+_A = (
+    (),
+    (1 / 5,),
+    (3 / 40, 9 / 40),
+    (44 / 45, -56 / 15, 32 / 9),
+    (19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729),
+    (9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656),
+    (35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84),
+)
+_B5 = (35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0.0)
+_B4 = (5179 / 57600, 0.0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100, 1 / 40)
+
+
+@dataclass(frozen=True)
+class IntegratorSettings:
+    """Integrator choice and tolerances.
+
+    Parameters
+    ----------
+    method : {"dopri5", "rk4"}
+        Adaptive Dormand-Prince 5(4) with local error control, or fixed-step RK4.
+    rtol, atol : float
+        Relative and absolute local error tolerances (dopri5), per component.
+    step : float
+        Fixed step for rk4, or the first trial step for dopri5, [s].
+    max_step : float
+        Largest step dopri5 may take, [s].
+    """
+
+    method: IntegratorName = "dopri5"
+    rtol: float = 1e-8
+    atol: float = 1e-8
+    step: float = 1.0
+    max_step: float = 50.0
+
+    def __post_init__(self) -> None:
+        if self.method not in ("dopri5", "rk4"):
+            raise ValueError(f"integrator method {self.method!r}: allowed 'dopri5', 'rk4'")
+        for name in ("rtol", "atol", "step", "max_step"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"integrator {name} must be > 0, got {getattr(self, name)}")
+
+
+def _stages(f: ca.Function, t, x, p, h, a_rows, c):
+    ks = []
+    for ci, row in zip(c, a_rows, strict=True):
+        xi = x
+        for aij, kj in zip(row, ks, strict=False):
+            if aij != 0.0:
+                xi = xi + h * aij * kj
+        ks.append(f(t + ci * h, xi, p))
+    return ks
+
+
+def step_function(f: ca.Function, settings: IntegratorSettings) -> ca.Function:
+    """One integrator step as a ``casadi.Function`` (signature in the module docstring).
+
+    dopri5: 5th-order solution propagated (local extrapolation), error estimated from
+    the embedded 4th-order solution with the mixed norm of Hairer et al. (1993),
+    eq. II.4.11, and the step adapted by
+    :math:`h_{new} = h\\min(5, \\max(0.2, 0.9\\,err^{-1/5}))`, bounded by ``max_step``.
+    rk4: the classical fourth-order Runge-Kutta method with the fixed step ``h``.
+
+    References
+    ----------
+    Dormand, J. R. & Prince, P. J., "A family of embedded Runge-Kutta formulae",
+    J. Comput. Appl. Math. 6 (1980) 19-26; Hairer, Norsett & Wanner (1993), sec. II.4.
+    """
+    nx = f.size1_in(1)
+    z = ca.SX.sym("z", nx + 2)
+    p = ca.SX.sym("p", f.size1_in(2))
+    t_end = ca.SX.sym("t_end")
+    tol = ca.SX.sym("tol", 2)
+    t, h_try, x = z[0], z[1], z[2:]
+    h = ca.fmax(ca.fmin(h_try, t_end - t), 0.0)
+    if settings.method == "rk4":
+        k1 = f(t, x, p)
+        k2 = f(t + h / 2, x + h / 2 * k1, p)
+        k3 = f(t + h / 2, x + h / 2 * k2, p)
+        k4 = f(t + h, x + h * k3, p)
+        x_new = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        z_next = ca.vertcat(t + h, h_try, x_new)
+        record = ca.vertcat(t + h, x_new, 1.0, h)
+    else:
+        ks = _stages(f, t, x, p, h, _A, _C)
+        x5 = x
+        x4 = x
+        for b5, b4, k in zip(_B5, _B4, ks, strict=True):
+            x5 = x5 + h * b5 * k
+            x4 = x4 + h * b4 * k
+        scale = tol[1] + tol[0] * ca.fmax(ca.fabs(x), ca.fabs(x5))
+        err = ca.sqrt(ca.sumsqr((x5 - x4) / scale) / nx)
+        accepted = err <= 1.0
+        factor = ca.fmin(5.0, ca.fmax(0.2, 0.9 * (err + 1e-16) ** (-0.2)))
+        # after a step shortened to hit t_end, h_try is kept for the next call
+        h_next = ca.if_else(h > 0, ca.fmin(settings.max_step, h * factor), h_try)
+        t_new = ca.if_else(accepted, t + h, t)
+        x_new = ca.if_else(accepted, x5, x)
+        z_next = ca.vertcat(t_new, h_next, x_new)
+        record = ca.vertcat(t_new, x_new, accepted, h)
+    return ca.Function("step", [z, p, t_end, tol], [z_next, record],
+                       ["z", "p", "t_end", "tol"], ["z_next", "record"])
+
+
+def single_step_function(f: ca.Function) -> ca.Function:
+    """A dopri5 5th-order step of a given size ``h`` with no error control.
+
+    ``single(t, x, p, h) -> x(t + h)``. Used to locate events inside an accepted step
+    and to sample outputs at arbitrary times from the preceding accepted step: the
+    sample has the local accuracy of the integration itself, so results do not depend
+    on the output grid.
+    """
+    nx = f.size1_in(1)
+    t = ca.SX.sym("t")
+    x = ca.SX.sym("x", nx)
+    p = ca.SX.sym("p", f.size1_in(2))
+    h = ca.SX.sym("h")
+    ks = _stages(f, t, x, p, h, _A, _C)
+    x5 = x
+    for b5, k in zip(_B5, ks, strict=True):
+        x5 = x5 + h * b5 * k
+    return ca.Function("single_step", [t, x, p, h], [x5], ["t", "x", "p", "h"], ["x_next"])
+
+
+def chunk_function(step: ca.Function, n_steps: int) -> ca.Function:
+    """``n_steps`` chained steps in one Function (``mapaccum``).
+
+    ``chunk(z0, p, t_end, tol) -> (z_all, records)``: column k of ``records`` is the
+    record of step k.
+    """
+    return step.mapaccum("chunk", n_steps, 1)

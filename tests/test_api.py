@@ -1,0 +1,109 @@
+"""The Python API: dispatch of ``run`` by case kind, progress, outputs, shipped cases.
+
+A toy case kind and runner are registered with monkeypatch so that these tests check the
+API's own behaviour without running any physics.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Literal
+
+import pandas as pd
+import pytest
+
+import spaceflight
+from spaceflight import api
+from spaceflight.io import kinds
+from spaceflight.io.casefile import shipped_case_names
+from spaceflight.mission.quantity import CaseModel, Length
+from spaceflight.simulate.result import Event, Result, make_summary
+
+
+class ToyCase(CaseModel):
+    kind: Literal["toy"]
+    name: str
+    description: str = ""
+    altitude: Length
+
+
+def run_toy(case: ToyCase, progress=None) -> Result:
+    """Toy runner: a two-sample straight descent from ``case.altitude``."""
+    trajectory = pd.DataFrame({"time_s": [0.0, 10.0], "altitude_m": [case.altitude, 0.0]})
+    if progress is not None:
+        progress(5.0, 10.0)
+        progress(10.0, 10.0)
+    summary = make_summary(case.name, trajectory, [Event("impact", 10.0)])
+    return Result(case_name=case.name, kind=case.kind, trajectory=trajectory, summary=summary)
+
+
+@pytest.fixture
+def toy_kind(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setitem(kinds.CASE_KINDS, "toy", f"{__name__}:ToyCase")
+    monkeypatch.setitem(api.RUNNERS, "toy", f"{__name__}:run_toy")
+
+
+def _toy_file(tmp_path: Path) -> Path:
+    path = tmp_path / "toy.toml"
+    path.write_text('kind = "toy"\nname = "toy"\naltitude = "2 km"\n', encoding="utf-8")
+    return path
+
+
+def test_top_level_api_is_lazy_and_complete(toy_kind: None, tmp_path: Path) -> None:
+    case = spaceflight.load_case(_toy_file(tmp_path))
+    assert case.altitude == 2000.0
+    result = spaceflight.run(case)
+    assert result.ok
+    assert list(result.trajectory["altitude_m"]) == [2000.0, 0.0]
+    assert result.summary["events"] == [{"name": "impact", "time_s": 10.0}]
+
+
+def test_progress_callback_is_passed_to_runners_that_accept_it(
+    toy_kind: None, tmp_path: Path
+) -> None:
+    reports: list[tuple[float, float]] = []
+    api.run(api.load_case(_toy_file(tmp_path)), progress=lambda d, t=None: reports.append((d, t)))
+    assert reports == [(5.0, 10.0), (10.0, 10.0)]
+
+
+def test_run_accepts_a_loaded_case(toy_kind: None, tmp_path: Path) -> None:
+    loaded = api.read_case(_toy_file(tmp_path))
+    assert api.run(loaded).case_name == "toy"
+
+
+def test_unknown_kind_has_no_runner() -> None:
+    class Stray(CaseModel):
+        kind: str = "stray"
+
+    with pytest.raises(ValueError, match="'stray' has no runner; allowed kinds: point-mass"):
+        api.run(Stray())
+
+
+def test_write_outputs_without_plots(toy_kind: None, tmp_path: Path) -> None:
+    result = api.run(api.load_case(_toy_file(tmp_path)))
+    outputs = api.write_outputs(result, tmp_path / "out", plots=False)
+    assert outputs.plots == ()
+    assert outputs.files["trajectory"] == tmp_path / "out" / "trajectory.csv"
+    summary = json.loads(outputs.files["summary"].read_text())
+    assert summary["case"] == "toy"
+    assert summary["max"]["altitude_m"] == 2000.0
+
+
+def test_every_kind_has_a_runner() -> None:
+    assert set(kinds.CASE_KINDS) == set(api.RUNNERS)
+
+
+@pytest.mark.parametrize("name", shipped_case_names())
+def test_every_shipped_case_validates(name: str) -> None:
+    case = api.load_case(name)
+    assert case.kind in api.RUNNERS
+    assert isinstance(case.name, str) and case.name
+
+
+@pytest.mark.parametrize("kind", sorted(kinds.CASE_KINDS))
+def test_every_kind_model_and_runner_exist(kind: str) -> None:
+    """The explicit kind tables name classes and functions that exist."""
+    model = kinds.import_target(kinds.CASE_KINDS[kind])
+    assert isinstance(model, type) and "kind" in model.model_fields
+    assert callable(kinds.import_target(api.RUNNERS[kind]))
