@@ -122,8 +122,10 @@ def main() -> None:
 
     cold, times, nut = run_spaceflight(args.duration)
     warm, _, _ = run_spaceflight(args.duration)
-    print(f"spaceflight  isee3-damper {args.duration:.0f} s, RK4 h={STEP} s: "
-          f"{cold:.2f} s (first call, incl. compile if not cached), {warm:.2f} s (warm)")
+    print(
+        f"spaceflight  isee3-damper {args.duration:.0f} s, RK4 h={STEP} s: "
+        f"{cold:.2f} s (first call, incl. compile if not cached), {warm:.2f} s (warm)"
+    )
     print(f"  nutation: start {nut[0]:.4f} deg, end {nut[-1]:.4f} deg")
     if not args.skip_accuracy:
         _, _, ref = run_spaceflight(args.duration, STEP / 4.0)
@@ -135,8 +137,11 @@ def main() -> None:
         print(f"Basilisk not importable ({exc}); install with `pip install bsk`")
         return
     bsk = run_basilisk(args.duration, args.rigid_only)
-    what = "rigid hub + gravity gradient" if args.rigid_only else (
-        "hub + gravity gradient + LinearSpringMassDamper")
+    what = (
+        "rigid hub + gravity gradient"
+        if args.rigid_only
+        else ("hub + gravity gradient + LinearSpringMassDamper")
+    )
     print(f"Basilisk     {what}, RK4 h={STEP} s: {bsk:.2f} s")
     print(f"ratio Basilisk / spaceflight (warm): {bsk / warm:.1f}x; (cold): {bsk / cold:.1f}x")
 

@@ -35,9 +35,15 @@ def scipy_one_case(case) -> float:
     p = rigid_body_parameters(c)
     u = np.zeros(3)
     start = time.perf_counter()
-    solve_ivp(lambda t, x: np.asarray(f(t, x, u, p)).ravel(), (0.0, case.simulation.duration),
-              initial_rigid_state(c), method="DOP853", rtol=1e-10, atol=1e-12,
-              t_eval=np.arange(0.0, case.simulation.duration + 1.0, case.simulation.output_interval))
+    solve_ivp(
+        lambda t, x: np.asarray(f(t, x, u, p)).ravel(),
+        (0.0, case.simulation.duration),
+        initial_rigid_state(c),
+        method="DOP853",
+        rtol=1e-10,
+        atol=1e-12,
+        t_eval=np.arange(0.0, case.simulation.duration + 1.0, case.simulation.output_interval),
+    )
     return time.perf_counter() - start
 
 
@@ -54,17 +60,23 @@ def main() -> None:
     start = time.perf_counter()
     spin_rate_sweep(serial_case)
     serial = time.perf_counter() - start
-    print(f"spin-rate sweep, {n} rates x {case.simulation.duration:.0f} s, RK4 h="
-          f"{case.simulation.step} s")
-    print(f"  all cores: {parallel:.2f} s   one core: {serial:.2f} s   "
-          f"speed-up {serial / parallel:.2f}x")
+    print(
+        f"spin-rate sweep, {n} rates x {case.simulation.duration:.0f} s, RK4 h="
+        f"{case.simulation.step} s"
+    )
+    print(
+        f"  all cores: {parallel:.2f} s   one core: {serial:.2f} s   "
+        f"speed-up {serial / parallel:.2f}x"
+    )
     print(f"  target < {TARGET_S:.0f} s: {'met' if parallel < TARGET_S else 'NOT met'}")
     reached = table.dropna(subset=["time_to_threshold_s"])
     print(f"  largest spin rate reaching 0.01 deg: {reached['spin_rate_rpm'].max():g} rpm")
     if not args.skip_scipy:
         one = scipy_one_case(case)
-        print(f"  baseline SciPy DOP853 on the same Function: {one:.2f} s for one case "
-              f"-> ~{one * n:.0f} s for {n} (ratio ~{one * n / parallel:.0f}x)")
+        print(
+            f"  baseline SciPy DOP853 on the same Function: {one:.2f} s for one case "
+            f"-> ~{one * n:.0f} s for {n} (ratio ~{one * n / parallel:.0f}x)"
+        )
 
 
 if __name__ == "__main__":

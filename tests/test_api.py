@@ -107,3 +107,15 @@ def test_every_kind_model_and_runner_exist(kind: str) -> None:
     model = kinds.import_target(kinds.CASE_KINDS[kind])
     assert isinstance(model, type) and "kind" in model.model_fields
     assert callable(kinds.import_target(api.RUNNERS[kind]))
+
+
+@pytest.mark.parametrize("name", shipped_case_names())
+def test_every_shipped_case_survives_a_write_and_read(name: str, tmp_path: Path) -> None:
+    """Writing a shipped case back (the targeting output path) loses nothing."""
+    from spaceflight.io.casefile import write_case
+
+    loaded = api.read_case(name)
+    path = write_case(tmp_path / f"{name}.toml", loaded.raw)
+    again = api.read_case(path)
+    assert again.raw == loaded.raw
+    assert again.model == loaded.model

@@ -47,10 +47,12 @@ def test_simulated_stability_boundary_matches_routh():
     i3 = 13533.166
     ki_max = largest_stable_integral_gain(70.0, 1000.0, i3)
     long = SimulationSection(duration=3000.0, output_interval=2.0, step=0.1)
-    inside = AttitudeCase(name="in", control=ControlSection(kp=70, ki=0.95 * ki_max, kd=1000),
-                          simulation=long)
-    outside = AttitudeCase(name="out", control=ControlSection(kp=70, ki=1.05 * ki_max, kd=1000),
-                           simulation=long)
+    inside = AttitudeCase(
+        name="in", control=ControlSection(kp=70, ki=0.95 * ki_max, kd=1000), simulation=long
+    )
+    outside = AttitudeCase(
+        name="out", control=ControlSection(kp=70, ki=1.05 * ki_max, kd=1000), simulation=long
+    )
     amp = lambda r: r.trajectory["theta3_deg"].abs().to_numpy()  # noqa: E731
     a_in, a_out = amp(simulate_attitude_case(inside)), amp(simulate_attitude_case(outside))
     n = len(a_in)
@@ -74,7 +76,8 @@ def test_small_spin_sweep():
     # non-spinning: theta = T t^2 / (2 I1) -> t(0.01 deg) = sqrt(2 I1 theta / T) = 4946 s
     # (exact small-angle solution, 0.5 % tolerance); at 20 rpm the axis never gets there
     case = AttitudeCase(
-        name="sweep", mode="spin-sweep",
+        name="sweep",
+        mode="spin-sweep",
         simulation=SimulationSection(duration=6000.0, output_interval=5.0, step=0.01),
         sweep=SweepSection(spin_rates=[0.0, 20 * RPM], workers=1),
     )
@@ -87,9 +90,11 @@ def test_small_spin_sweep():
 
 def test_small_damper_orientation_sweep():
     case = AttitudeCase(
-        name="damper-sweep", mode="damper-orientation",
-        initial=InitialSection(euler_313=[0, math.radians(1), 0], spin_rate=20 * RPM,
-                               spin_reference="momentum"),
+        name="damper-sweep",
+        mode="damper-orientation",
+        initial=InitialSection(
+            euler_313=[0, math.radians(1), 0], spin_rate=20 * RPM, spin_reference="momentum"
+        ),
         damper=DamperSection(),
         simulation=SimulationSection(duration=500.0, output_interval=50.0, step=0.05),
         sweep=SweepSection(damper_angles=[0.0, math.radians(90.0)], workers=1),
@@ -103,5 +108,8 @@ def test_case_validation_errors():
     with pytest.raises(ValueError, match="needs"):
         AttitudeCase(name="x", mode="spin-sweep", simulation=SIM)
     with pytest.raises(ValueError, match="whole number"):
-        simulate_attitude_case(AttitudeCase(
-            name="x", simulation=SimulationSection(duration=10.0, output_interval=3.0, step=0.1)))
+        simulate_attitude_case(
+            AttitudeCase(
+                name="x", simulation=SimulationSection(duration=10.0, output_interval=3.0, step=0.1)
+            )
+        )

@@ -26,10 +26,12 @@ RPM = 2 * math.pi / 60
 def _case(damping=150.0, duration=3000.0):
     return AttitudeCase(
         name="damper",
-        environment=EnvironmentSection(solar_pressure_torque=0.0, gravity_gradient=False,
-                                       rotating_frame=False),
-        initial=InitialSection(euler_313=[0.0, math.radians(1.0), 0.0], spin_rate=20 * RPM,
-                               spin_reference="momentum"),
+        environment=EnvironmentSection(
+            solar_pressure_torque=0.0, gravity_gradient=False, rotating_frame=False
+        ),
+        initial=InitialSection(
+            euler_313=[0.0, math.radians(1.0), 0.0], spin_rate=20 * RPM, spin_reference="momentum"
+        ),
         damper=DamperSection(damping=damping),
         simulation=SimulationSection(duration=duration, output_interval=1.0, step=0.01),
     )
@@ -65,8 +67,16 @@ def test_undamped_conserves_energy():
     # (CVODES Adams, tol 1e-13; RK4 at 5 ms loses 1.5e-7 here, converging as h^5)
     case = _case(damping=0.0)
     p = damper_parameters(case)
-    run = propagate(damper_function(), initial_damper_state(case, p), p, 1000.0, 1.0, 0.005,
-                    integrator="cvodes", tolerance=1e-13)
+    run = propagate(
+        damper_function(),
+        initial_damper_state(case, p),
+        p,
+        1000.0,
+        1.0,
+        0.005,
+        integrator="cvodes",
+        tolerance=1e-13,
+    )
     energy = np.asarray(damper_outputs_function().map(len(run.times))(run.states.T, p)[4]).ravel()
     assert np.max(np.abs(energy / energy[0] - 1)) < 1e-9
 

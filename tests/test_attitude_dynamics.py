@@ -22,11 +22,17 @@ RPM = 2 * math.pi / 60
 def _torque_free_case(integrator="rk4", **initial):
     return AttitudeCase(
         name="torque-free",
-        environment=EnvironmentSection(solar_pressure_torque=0.0, gravity_gradient=False,
-                                       rotating_frame=False),
+        environment=EnvironmentSection(
+            solar_pressure_torque=0.0, gravity_gradient=False, rotating_frame=False
+        ),
         initial=InitialSection(**initial),
-        simulation=SimulationSection(duration=9000.0, output_interval=10.0, step=0.005,
-                                     integrator=integrator, tolerance=1e-13),
+        simulation=SimulationSection(
+            duration=9000.0,
+            output_interval=10.0,
+            step=0.005,
+            integrator=integrator,
+            tolerance=1e-13,
+        ),
     )
 
 
@@ -75,8 +81,9 @@ def test_axisymmetric_torque_free_analytic_solution():
     case = AttitudeCase(
         name="analytic",
         spacecraft=SpacecraftSection(model="principal", inertia=[i1, i1, i3]),
-        environment=EnvironmentSection(solar_pressure_torque=0.0, gravity_gradient=False,
-                                       rotating_frame=False),
+        environment=EnvironmentSection(
+            solar_pressure_torque=0.0, gravity_gradient=False, rotating_frame=False
+        ),
         initial=InitialSection(euler_313=[0.0, theta, 0.0], spin_rate=w, spin_reference="momentum"),
         simulation=SimulationSection(duration=600.0, output_interval=0.5, step=0.002),
     )
@@ -120,15 +127,19 @@ def test_solar_pressure_nonspinning_quadratic_growth():
 
 
 def test_rk4_and_cvodes_agree():
-    case = AttitudeCase(name="x", initial=InitialSection(spin_rate=20 * RPM,
-                                                        omega_BI_B=[0.01, 0.0, 20 * RPM]),
-                        simulation=SimulationSection(duration=100.0, output_interval=1.0))
+    case = AttitudeCase(
+        name="x",
+        initial=InitialSection(spin_rate=20 * RPM, omega_BI_B=[0.01, 0.0, 20 * RPM]),
+        simulation=SimulationSection(duration=100.0, output_interval=1.0),
+    )
     p = rigid_body_parameters(case)
     x0 = np.array([0, 0, 0, 1, 0.01, 0, 20 * RPM])
     a = propagate(rigid_body_function(), x0, p, 100.0, 1.0, 0.005, "rk4")
     b = propagate(rigid_body_function(), x0, p, 100.0, 1.0, 0.005, "cvodes", tolerance=1e-13)
     assert np.max(np.abs(a.states - b.states)) < 1e-8
-    assert p[PARAMETER_SLICES["rlp_rate"]][0] == pytest.approx(2 * math.pi / 365.25 / 86400, rel=2e-4)
+    assert p[PARAMETER_SLICES["rlp_rate"]][0] == pytest.approx(
+        2 * math.pi / 365.25 / 86400, rel=2e-4
+    )
 
 
 def test_non_unit_quaternion_input_raises():

@@ -46,9 +46,7 @@ def test_hollow_cylinder_limits():
     assert hc.inertia_matrix()[2, 2] == pytest.approx(2.0, rel=1e-3)
 
 
-@given(
-    m=st.floats(0.1, 100), x=st.floats(-5, 5), y=st.floats(-5, 5), z=st.floats(-5, 5)
-)
+@given(m=st.floats(0.1, 100), x=st.floats(-5, 5), y=st.floats(-5, 5), z=st.floats(-5, 5))
 def test_parallel_axis_two_point_masses(m, x, y, z):
     # two equal masses at +-r about their centre: J = 2 m (r.r 1 - r r^T)
     r = np.array([x, y, z])

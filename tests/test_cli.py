@@ -72,8 +72,9 @@ def test_unknown_case_name_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
     assert "not a shipped case" in capsys.readouterr().err
 
 
+@pytest.mark.usefixtures("toy_kind")
 def test_run_writes_outputs_and_prints_summary(
-    toy_kind: None, tmp_path: Path, capsys: pytest.CaptureFixture[str]  # noqa: F811
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     case = tmp_path / "toy.toml"
     case.write_text('kind = "toy"\nname = "toy"\naltitude = "2 km"\n', encoding="utf-8")
@@ -85,8 +86,10 @@ def test_run_writes_outputs_and_prints_summary(
     assert json.loads((out / "summary.json").read_text())["case"] == "toy"
 
 
+@pytest.mark.usefixtures("toy_kind")
 def test_physics_failure_exits_1_and_still_writes(
-    toy_kind: None, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,  # noqa: F811
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
     capsys: pytest.CaptureFixture[str],
 ) -> None:
     import dataclasses
@@ -113,8 +116,10 @@ def test_no_command_prints_help_and_exits_2(capsys: pytest.CaptureFixture[str]) 
     assert "usage: spaceflight" in capsys.readouterr().err
 
 
+@pytest.mark.usefixtures("toy_kind")
 def test_target_prints_miss_and_writes_the_targeted_case(
-    toy_kind: None, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,  # noqa: F811
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
     capsys: pytest.CaptureFixture[str],
 ) -> None:
     import types
@@ -138,10 +143,27 @@ def test_target_prints_miss_and_writes_the_targeted_case(
     case = tmp_path / "toy.toml"
     case.write_text('kind = "toy"\nname = "toy"\naltitude = "2 km"\n', encoding="utf-8")
     written = tmp_path / "targeted.toml"
-    status = main(["target", str(case), "--out", str(tmp_path / "out"), "--no-plots",
-                   "--write-case", str(written)])
+    status = main(
+        [
+            "target",
+            str(case),
+            "--out",
+            str(tmp_path / "out"),
+            "--no-plots",
+            "--write-case",
+            str(written),
+        ]
+    )
     assert status == 0
     printed = capsys.readouterr().out
     assert "converged" in printed and "final_altitude_m" in printed and "heat_flux_W_m2" in printed
     assert spaceflight.load_case(written).altitude == 3000.0
     assert (tmp_path / "out" / "summary.json").is_file()
+
+
+def test_console_script_is_installed() -> None:
+    script = Path(sys.executable).with_name("spaceflight")
+    if not script.exists():
+        pytest.skip(f"console script not installed next to {sys.executable}")
+    done = subprocess.run([str(script), "--version"], capture_output=True, text=True)
+    assert done.returncode == 0 and "spaceflight" in done.stdout

@@ -148,15 +148,21 @@ def test_good_case_is_converted_to_si() -> None:
 
 
 def test_list_of_quantity_strings_is_accepted() -> None:
-    text = _with("", 'angle_of_attack = { values = [40, 30, 20], unit = "deg" }',
-                 'angle_of_attack = ["40 deg", "0.5 rad"]')
+    text = _with(
+        "",
+        'angle_of_attack = { values = [40, 30, 20], unit = "deg" }',
+        'angle_of_attack = ["40 deg", "0.5 rad"]',
+    )
     case = _validate(text)
     assert case.guidance.angle_of_attack == pytest.approx([40 * math.pi / 180, 0.5], rel=1e-15)
 
 
 def test_discriminated_union_picks_the_member() -> None:
-    text = _with("", 'bank = { type = "linear", start_value = "10 deg", end_value = "80 deg" }',
-                 'bank = { type = "constant", value = "-45 deg" }')
+    text = _with(
+        "",
+        'bank = { type = "linear", start_value = "10 deg", end_value = "80 deg" }',
+        'bank = { type = "constant", value = "-45 deg" }',
+    )
     case = _validate(text)
     assert isinstance(case.guidance.bank, ConstantBank)
     assert case.guidance.bank.value == pytest.approx(-math.pi / 4, rel=1e-15)
@@ -242,7 +248,7 @@ def test_model_validator_message_is_kept() -> None:
 
 
 def test_several_errors_are_reported_together() -> None:
-    text = _with("", 'mass = "1200 kg"', 'mass = 1200\nfoo = 1')
+    text = _with("", 'mass = "1200 kg"', "mass = 1200\nfoo = 1")
     text = text.replace('duration = "170 day"', 'duration = "170 m"')
     error = _error(text)
     paths = [issue.key_path for issue in error.issues]
@@ -294,8 +300,9 @@ def test_written_case_reads_back_with_overrides(tmp_path: Path, monkeypatch) -> 
     monkeypatch.setitem(kinds.CASE_KINDS, "toy", f"{__name__}:ToyCase")
     raw = tomllib.loads(GOOD)
     path = write_case(
-        tmp_path / "out" / "targeted.toml", raw, {"guidance.bank.end_value": "78.5 deg",
-                                                  "phases[0].duration": "3 day"}
+        tmp_path / "out" / "targeted.toml",
+        raw,
+        {"guidance.bank.end_value": "78.5 deg", "phases[0].duration": "3 day"},
     )
     case = load_case(path)
     assert case.guidance.bank.end_value == pytest.approx(78.5 * math.pi / 180, rel=1e-15)
@@ -370,8 +377,10 @@ _scalars = (
 )
 _values = st.recursive(
     _scalars | st.lists(_scalars, max_size=4),
-    lambda children: st.dictionaries(_keys, children, max_size=4)
-    | st.lists(st.dictionaries(_keys, children, min_size=1, max_size=3), min_size=1, max_size=3),
+    lambda children: (
+        st.dictionaries(_keys, children, max_size=4)
+        | st.lists(st.dictionaries(_keys, children, min_size=1, max_size=3), min_size=1, max_size=3)
+    ),
     max_leaves=12,
 )
 
@@ -391,3 +400,19 @@ def test_case_to_toml_keeps_units() -> None:
     text = case_to_toml(tomllib.loads(GOOD))
     assert 'mass = "1200 kg"' in text
     assert tomllib.loads(text) == tomllib.loads(GOOD)
+
+
+class PlainUnionGuidance(CaseModel):
+    """A union without a declared discriminator: the walker finds the Literal ``type``."""
+
+    bank: ConstantBank | LinearBank | None = None
+
+
+def test_union_without_declared_discriminator_is_resolved_by_literal_field() -> None:
+    data = {"bank": {"type": "constant", "value": "30 deg"}}
+    case = validate_case(PlainUnionGuidance, data, "plain.toml")
+    assert case.bank.value == pytest.approx(math.pi / 6, rel=1e-15)
+    with pytest.raises(CaseError) as info:
+        validate_case(PlainUnionGuidance, {"bank": {"value": "30 deg"}}, "plain.toml")
+    assert info.value.key_path == "bank.type"
+    assert "required key is missing; allowed values: 'constant', 'linear'" in str(info.value)

@@ -58,7 +58,10 @@ def _workers(requested: int | None) -> int:
 
 
 def _parallel(
-    func: Callable[..., Any], tasks: Sequence[tuple[Any, ...]], workers: int, label: str,
+    func: Callable[..., Any],
+    tasks: Sequence[tuple[Any, ...]],
+    workers: int,
+    label: str,
     show_progress: bool = True,
 ) -> list[Any]:
     """Run ``func(*task)`` for each task over ``workers`` processes, in order, with a
@@ -140,13 +143,19 @@ def spin_rate_sweep(case: AttitudeCase, show_progress: bool = True) -> pd.DataFr
     workers = _workers(case.sweep.workers)
     n_chunks = min(len(rates), 4 * workers)
     chunks = [rates[k::n_chunks] for k in range(n_chunks)]
-    results = _parallel(_spin_chunk, [(case, ch) for ch in chunks], workers,
-                        "spin-rate sweep", show_progress)
+    results = _parallel(
+        _spin_chunk, [(case, ch) for ch in chunks], workers, "spin-rate sweep", show_progress
+    )
     rows = []
     for ch, res in zip(chunks, results, strict=True):
         for rate, (t, amax) in zip(ch, res, strict=True):
-            rows.append({"spin_rate_rpm": rate / RPM, "time_to_threshold_s": t,
-                         "max_nutation_deg": math.degrees(amax)})
+            rows.append(
+                {
+                    "spin_rate_rpm": rate / RPM,
+                    "time_to_threshold_s": t,
+                    "max_nutation_deg": math.degrees(amax),
+                }
+            )
     return pd.DataFrame(rows).sort_values("spin_rate_rpm").reset_index(drop=True)
 
 
@@ -157,7 +166,9 @@ def _pid_run(case: AttitudeCase, kd: float, ki: float) -> dict[str, Any]:
     r = simulate_attitude_case(c)
     s = r.summary
     return {
-        "kd": kd, "ki": ki, "stable": bool(s["stable"]),
+        "kd": kd,
+        "ki": ki,
+        "stable": bool(s["stable"]),
         "time_to_tenth_amplitude_s": s["time_to_tenth_amplitude_s"],
         "control_effort_to_tenth_Nms": s["control_effort_to_tenth_Nms"],
         "control_effort_Nms": s["control_effort_Nms"],
@@ -192,7 +203,9 @@ def _largest_stable_ki(case: AttitudeCase, kd: float, ki_high: float, iterations
 
 
 def pid_gain_sweep(
-    case: AttitudeCase, show_progress: bool = True, bisection_iterations: int = 10,
+    case: AttitudeCase,
+    show_progress: bool = True,
+    bisection_iterations: int = 10,
     stability_duration: float | None = None,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Figs. 8-10: the (kd, ki) grid table and the largest stable ki per kd.
@@ -217,16 +230,21 @@ def pid_gain_sweep(
     i_max = float(np.max(np.diag(inertia_matrix(case))))
     ki_start = max(kis) if kis else 1.0
     bounds = _parallel(
-        _largest_stable_ki, [(long_case, kd, ki_start, bisection_iterations) for kd in kds],
-        workers, "PID stability boundary", show_progress,
+        _largest_stable_ki,
+        [(long_case, kd, ki_start, bisection_iterations) for kd in kds],
+        workers,
+        "PID stability boundary",
+        show_progress,
     )
-    boundary = pd.DataFrame({
-        "kd": kds,
-        "largest_stable_ki": bounds,
-        "routh_largest_stable_ki": [
-            largest_stable_integral_gain(case.control.kp, kd, i_max) for kd in kds
-        ],
-    })
+    boundary = pd.DataFrame(
+        {
+            "kd": kds,
+            "largest_stable_ki": bounds,
+            "routh_largest_stable_ki": [
+                largest_stable_integral_gain(case.control.kp, kd, i_max) for kd in kds
+            ],
+        }
+    )
     return grid, boundary
 
 
@@ -243,20 +261,29 @@ def damper_orientation_sweep(case: AttitudeCase, show_progress: bool = True) -> 
     """Fig. 13: final nutation angle [deg] per damper angle from body axis 2 [deg]."""
     assert case.sweep is not None and case.sweep.damper_angles is not None
     angles = list(case.sweep.damper_angles)
-    res = _parallel(_damper_run, [(case, a) for a in angles], _workers(case.sweep.workers),
-                    "damper orientation sweep", show_progress)
-    return pd.DataFrame({
-        "damper_angle_deg": np.degrees(angles),
-        "final_nutation_deg": [r[0] for r in res],
-        "final_time_s": [r[1] for r in res],
-    })
+    res = _parallel(
+        _damper_run,
+        [(case, a) for a in angles],
+        _workers(case.sweep.workers),
+        "damper orientation sweep",
+        show_progress,
+    )
+    return pd.DataFrame(
+        {
+            "damper_angle_deg": np.degrees(angles),
+            "final_nutation_deg": [r[0] for r in res],
+            "final_time_s": [r[1] for r in res],
+        }
+    )
 
 
 # ---------------------------------------------------------------- dispatch
-def _sweep_result(case: AttitudeCase, table: pd.DataFrame, extra: dict[str, Any],
-                  extras: dict[str, Any]) -> Result:
-    return Result(case.name, "attitude", table, make_summary(case.name, table, extra=extra),
-                  None, extras)
+def _sweep_result(
+    case: AttitudeCase, table: pd.DataFrame, extra: dict[str, Any], extras: dict[str, Any]
+) -> Result:
+    return Result(
+        case.name, "attitude", table, make_summary(case.name, table, extra=extra), None, extras
+    )
 
 
 def run_attitude_case(case: AttitudeCase, show_progress: bool = True) -> Result:
@@ -276,7 +303,8 @@ def run_attitude_case(case: AttitudeCase, show_progress: bool = True) -> Result:
             "threshold_angle_deg": math.degrees(case.sweep.threshold_angle),  # type: ignore[union-attr]
             "n_spin_rates": len(table),
             "largest_rate_reaching_threshold_rpm": (
-                float(reached["spin_rate_rpm"].max()) if len(reached) else None),
+                float(reached["spin_rate_rpm"].max()) if len(reached) else None
+            ),
             "non_spinning_time_to_threshold_s": _none(table["time_to_threshold_s"].iloc[0]),
         }
         return _sweep_result(case, table, extra, {"spin_sweep": table})
@@ -290,8 +318,9 @@ def run_attitude_case(case: AttitudeCase, show_progress: bool = True) -> Result:
             "boundary_slope": float(slope[0]),
             "boundary_intercept": float(slope[1]),
             "boundary_max_linear_residual": resid,
-            "routh_slope_kp_over_I": float(boundary["routh_largest_stable_ki"].iloc[-1]
-                                           / boundary["kd"].iloc[-1]),
+            "routh_slope_kp_over_I": float(
+                boundary["routh_largest_stable_ki"].iloc[-1] / boundary["kd"].iloc[-1]
+            ),
             "n_unstable_grid_points": int((~grid["stable"]).sum()),
         }
         return _sweep_result(case, grid, extra, {"pid_grid": grid, "pid_boundary": boundary})
@@ -303,4 +332,6 @@ def run_attitude_case(case: AttitudeCase, show_progress: bool = True) -> Result:
 
 
 def _none(value: float) -> float | None:
-    return None if value is None or (isinstance(value, float) and math.isnan(value)) else float(value)
+    return (
+        None if value is None or (isinstance(value, float) and math.isnan(value)) else float(value)
+    )

@@ -83,7 +83,7 @@ def _write(result: Any, out_dir: Path, plots: bool, console: Any) -> int:
         return EXIT_FAILURE
     files = ", ".join(str(p) for p in outputs.files.values())
     figures = f" and {len(outputs.plots)} figures in {out_dir / 'plots'}" if outputs.plots else ""
-    console.print(f"wrote {files}{figures}")
+    console.print(f"wrote {files}{figures}", soft_wrap=True)
     return EXIT_OK
 
 
@@ -125,6 +125,11 @@ def _cmd_target(args: argparse.Namespace) -> int:
     console = _console()
     status = "[green]converged[/green]" if outcome.converged else "[red]did not converge[/red]"
     console.print(f"[bold]targeting {getattr(loaded.model, 'name', '')}: {status}[/bold]")
+    details = [
+        f"{k} {getattr(outcome, k)}" for k in ("status", "iterations") if getattr(outcome, k, "")
+    ]
+    if details:
+        console.print(", ".join(details), markup=False)
     print_mapping(console, "parameters", dict(outcome.parameters).items())
     print_mapping(console, "miss", dict(outcome.miss).items())
     print_mapping(console, "margins", dict(outcome.margins).items())
@@ -135,8 +140,11 @@ def _cmd_target(args: argparse.Namespace) -> int:
         exit_status = max(exit_status, _write(outcome.result, out_dir, not args.no_plots, console))
         exit_status = max(exit_status, _report_failure(outcome.result))
     if args.write_case is not None:
+        if outcome.targeted_raw is None:
+            _error("targeting returned no case to write; --write-case ignored")
+            return max(exit_status, EXIT_FAILURE)
         path = write_case(args.write_case, outcome.targeted_raw)
-        console.print(f"wrote the targeted case to {path}")
+        console.print(f"wrote the targeted case to {path}", soft_wrap=True)
     return exit_status
 
 
@@ -175,7 +183,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         # Bad input caught below the case-file layer (the DESIGN.md ValueError contract).
         if args.debug:
             raise
-        _error(str(error))
+        _error(f"{error} (spaceflight --debug ... shows the traceback)")
         return EXIT_USAGE
     except KeyboardInterrupt:
         _error("interrupted")

@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 __all__ = [
@@ -55,7 +56,7 @@ MAX_COLUMNS: tuple[str, ...] = (
     "nutation_angle_deg",
     "pointing_error_deg",
 )
-_STANDARD_KEYS = {"case", "events", "final", "max", "min", "constraints", "failure"}
+_STANDARD_KEYS = {"case", "events", "final", "max", "min", "constraints", "failure", "warnings"}
 _FALLBACK_COLUMNS = 10
 
 
@@ -67,7 +68,7 @@ def format_value(value: Any) -> str:
         return "yes" if value else "no"
     if isinstance(value, (int, float)):
         return f"{value:.6g}"
-    return str(value)
+    return escape(str(value))
 
 
 def print_cases(console: Console, cases: Sequence[tuple[str, str]]) -> None:
@@ -79,7 +80,7 @@ def print_cases(console: Console, cases: Sequence[tuple[str, str]]) -> None:
     table.add_column("name", style="bold", no_wrap=True)
     table.add_column("description")
     for name, description in cases:
-        table.add_row(name, description)
+        table.add_row(escape(name), escape(description))
     console.print(table)
 
 
@@ -111,9 +112,9 @@ def print_summary(console: Console, summary: Mapping[str, Any], kind: str = "") 
     if events:
         table = Table(title="events")
         table.add_column("event")
-        table.add_column("time [s]", justify="right")
+        table.add_column("time_s", justify="right")
         for event in events:
-            table.add_row(str(event.get("name")), format_value(event.get("time_s")))
+            table.add_row(format_value(event.get("name")), format_value(event.get("time_s")))
         console.print(table)
     columns = _key_columns(summary)
     if columns:
@@ -123,7 +124,9 @@ def print_summary(console: Console, summary: Mapping[str, Any], kind: str = "") 
         table.add_column("final", justify="right")
         table.add_column("max", justify="right")
         for column in columns:
-            table.add_row(column, format_value(final.get(column)), format_value(maxima.get(column)))
+            table.add_row(
+                escape(column), format_value(final.get(column)), format_value(maxima.get(column))
+            )
         console.print(table)
     constraints = summary.get("constraints", []) or []
     if constraints:
@@ -133,19 +136,35 @@ def print_summary(console: Console, summary: Mapping[str, Any], kind: str = "") 
         for item in constraints:
             ok = bool(item.get("satisfied"))
             table.add_row(
-                str(item.get("name")),
+                format_value(item.get("name")),
                 format_value(item.get("limit")),
                 format_value(item.get("max")),
                 "[green]yes[/green]" if ok else "[red]NO[/red]",
             )
         console.print(table)
-    extras = {
-        k: v
-        for k, v in summary.items()
-        if k not in _STANDARD_KEYS and (v is None or isinstance(v, (bool, int, float, str)))
-    }
+    extras = _study_scalars(summary)
     if extras:
         print_mapping(console, "study results", extras.items())
+    warnings = summary.get("warnings") or []
+    for warning in [warnings] if isinstance(warnings, str) else warnings:
+        console.print(f"[yellow]warning:[/yellow] {escape(str(warning))}")
+
+
+def _is_scalar(value: Any) -> bool:
+    return value is None or isinstance(value, (bool, int, float, str))
+
+
+def _study_scalars(summary: Mapping[str, Any]) -> dict[str, Any]:
+    """Study-specific scalar keys, with one level of nested tables flattened (``a.b``)."""
+    out: dict[str, Any] = {}
+    for key, value in summary.items():
+        if key in _STANDARD_KEYS:
+            continue
+        if _is_scalar(value):
+            out[key] = value
+        elif isinstance(value, Mapping):
+            out.update({f"{key}.{k}": v for k, v in value.items() if _is_scalar(v)})
+    return out
 
 
 def print_mapping(console: Console, title: str, items: Iterable[tuple[str, Any]]) -> None:
@@ -154,7 +173,7 @@ def print_mapping(console: Console, title: str, items: Iterable[tuple[str, Any]]
     table.add_column("name")
     table.add_column("value", justify="right")
     for name, value in items:
-        table.add_row(str(name), format_value(value))
+        table.add_row(escape(str(name)), format_value(value))
     console.print(table)
 
 

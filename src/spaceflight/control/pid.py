@@ -69,7 +69,12 @@ def axis_errors(theta_213: Any) -> Any:
 
 
 def pid_torque(
-    error: Any, error_rate: Any, error_integral: Any, kp: Any, ki: Any, kd: Any,
+    error: Any,
+    error_rate: Any,
+    error_integral: Any,
+    kp: Any,
+    ki: Any,
+    kd: Any,
     max_torque: Any = None,
 ) -> Any:
     """PID control torque per body axis [N m], optionally saturated.
@@ -118,9 +123,7 @@ def pid_closed_loop_rhs(x: Any, p: Any) -> Any:
     rb = p[0:PARAMETER_SIZE]
     kp, ki, kd, max_torque = (p[PARAMETER_SIZE + k] for k in range(PID_GAIN_SIZE))
     dcm_BR = euler_to_dcm(theta, "2-1-3")
-    omega_BR = omega_relative_to_rotating_frame(
-        omega, dcm_BR, rb[PARAMETER_SLICES["rlp_rate"]]
-    )
+    omega_BR = omega_relative_to_rotating_frame(omega, dcm_BR, rb[PARAMETER_SLICES["rlp_rate"]])
     theta_dot = euler_angle_rates(theta, omega_BR, "2-1-3")
     error = axis_errors(theta)
     error_rate = axis_errors(theta_dot)
@@ -139,8 +142,11 @@ def pid_closed_loop_function() -> ca.Function:
     u = ca.SX.sym("u", 3)
     p = ca.SX.sym("p", PARAMETER_SIZE + PID_GAIN_SIZE)
     return ca.Function(
-        "pid_attitude", [t, x, u, p], [pid_closed_loop_rhs(x, p) + 0 * ca.sum1(u)],
-        ["t", "x", "u", "p"], ["x_dot"],
+        "pid_attitude",
+        [t, x, u, p],
+        [pid_closed_loop_rhs(x, p) + 0 * ca.sum1(u)],
+        ["t", "x", "u", "p"],
+        ["x_dot"],
     )
 
 

@@ -214,8 +214,11 @@ def rigid_body_function() -> ca.Function:
     u = ca.SX.sym("u", 3)
     p = ca.SX.sym("p", PARAMETER_SIZE)
     return ca.Function(
-        "rigid_body_attitude", [t, x, u, p], [rigid_body_rhs(x, u, p)],
-        ["t", "x", "u", "p"], ["x_dot"],
+        "rigid_body_attitude",
+        [t, x, u, p],
+        [rigid_body_rhs(x, u, p)],
+        ["t", "x", "u", "p"],
+        ["x_dot"],
     )
 
 

@@ -220,8 +220,11 @@ def damper_function() -> ca.Function:
     u = ca.SX.sym("u", 3)
     p = ca.SX.sym("p", DAMPER_PARAMETER_SIZE)
     return ca.Function(
-        "damper_attitude", [t, x, u, p], [damper_rhs(x, p) + 0 * ca.sum1(u)],
-        ["t", "x", "u", "p"], ["x_dot"],
+        "damper_attitude",
+        [t, x, u, p],
+        [damper_rhs(x, p) + 0 * ca.sum1(u)],
+        ["t", "x", "u", "p"],
+        ["x_dot"],
     )
 
 

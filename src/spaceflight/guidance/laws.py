@@ -24,6 +24,8 @@ class MachSchedule:
 
     .. math:: \\alpha = k\\,\\alpha_{tab}(\\min(\\max(M, M_0), M_n)) + \\Delta\\alpha
 
+    The table values are parameters too (``aoa_node_<i>``), so targeting may free them.
+
     Outside the table's Mach range the end values are held (documented behaviour of the
     schedule; the table's ends are flat in the study).
 
@@ -57,14 +59,16 @@ class MachSchedule:
             )
 
     def parameters(self) -> dict[str, float]:
-        """Tunable parameters and their nominal values."""
-        return {"aoa_offset": self.offset, "aoa_scale": self.scale}
+        """Tunable parameters and their nominal values: the offset, the scale, and each
+        table value ``aoa_node_<i>`` [rad] (so a case may free any node of the table)."""
+        nodes = {f"aoa_node_{i}": a for i, a in enumerate(self.angle_of_attack)}
+        return {"aoa_offset": self.offset, "aoa_scale": self.scale} | nodes
 
     def command(self, cond: dict[str, Expression], g: dict[str, Expression]) -> Expression:
-        """Angle-of-attack command, [rad]."""
-        table = ca.interpolant("aoa_schedule", "linear", [list(self.mach)], list(self.angle_of_attack))
+        """Angle-of-attack command, [rad] (piecewise linear in Mach between the nodes)."""
         mach = ca.fmin(ca.fmax(cond["mach"], self.mach[0]), self.mach[-1])
-        return g["aoa_scale"] * table(mach) + g["aoa_offset"]
+        nodes = ca.vertcat(*[g[f"aoa_node_{i}"] for i in range(len(self.mach))])
+        return g["aoa_scale"] * ca.pw_lin(mach, ca.DM(list(self.mach)), nodes) + g["aoa_offset"]
 
 
 BankVariable = Literal["time", "speed", "specific_energy"]

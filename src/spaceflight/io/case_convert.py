@@ -63,6 +63,11 @@ def field_keys(model: type[BaseModel]) -> dict[str, str]:
     return keys
 
 
+def _allowed_keys(model: type[BaseModel]) -> list[str]:
+    """The key each field is written under in a case file (its alias, else its name)."""
+    return [info.alias or name for name, info in model.model_fields.items()]
+
+
 def _unwrap(tp: Any, metadata: list[Any]) -> tuple[Any, list[Any]]:
     """Strip ``Annotated`` layers, collecting their metadata."""
     while get_origin(tp) is Annotated:
@@ -115,7 +120,7 @@ class _Walker:
         for key, value in raw.items():
             name = keys.get(key)
             if name is None:
-                allowed = ", ".join(sorted(model.model_fields, key=str)) or "(none)"
+                allowed = ", ".join(sorted(_allowed_keys(model))) or "(none)"
                 self.issue((*path, key), NO_VALUE, f"unknown key {key!r}; allowed keys: {allowed}")
                 continue
             info = model.model_fields[name]
@@ -271,9 +276,8 @@ class _Walker:
         choices = {v: m for m in models for v in (_literal_values(m, discriminator) or ())}
         allowed = ", ".join(repr(v) for v in choices)
         if discriminator not in value:
-            self.issue(
-                (*path, discriminator), NO_VALUE, f"required key is missing; allowed values: {allowed}"
-            )
+            expected = f"required key is missing; allowed values: {allowed}"
+            self.issue((*path, discriminator), NO_VALUE, expected)
             return value
         tag = value[discriminator]
         if tag not in choices:

@@ -112,8 +112,10 @@ def _resolve(name_or_path: str | Path) -> tuple[str, str, Path | None]:
     """Return ``(text, source, path)`` of a case file given by path or shipped name."""
     candidate = Path(name_or_path)
     as_text = str(name_or_path)
-    looks_like_path = isinstance(name_or_path, Path) or as_text.endswith(".toml") or any(
-        sep in as_text for sep in ("/", "\\")
+    looks_like_path = (
+        isinstance(name_or_path, Path)
+        or as_text.endswith(".toml")
+        or any(sep in as_text for sep in ("/", "\\"))
     )
     if not looks_like_path and as_text in shipped_case_names():
         entry = _cases_dir().joinpath(f"{as_text}.toml")

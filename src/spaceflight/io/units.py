@@ -117,10 +117,9 @@ def describe_unit(si_unit: str) -> tuple[str, str]:
     target = reg.Quantity(1.0, si_unit)
     for known, what, example in _KNOWN_DIMENSIONS:
         candidate = reg.Quantity(1.0, known)
-        if (
-            candidate.dimensionality == target.dimensionality
-            and _angle_exponent(candidate) == _angle_exponent(target)
-        ):
+        if candidate.dimensionality == target.dimensionality and _angle_exponent(
+            candidate
+        ) == _angle_exponent(target):
             return what, example
     return "a quantity", si_unit
 
@@ -186,9 +185,7 @@ def to_si(value: Any, si_unit: str, key_path: str) -> float:
     if not isinstance(value, str):
         if _is_dimensionless(si_unit):
             return float(reg.Quantity(float(value), "").to(si_unit).magnitude)
-        raise CaseError(
-            key_path, value, "missing unit; " + _expected(si_unit, float(value))
-        )
+        raise CaseError(key_path, value, "missing unit; " + _expected(si_unit, float(value)))
     parts = split_quantity(value)
     if parts is None:
         raise CaseError(

@@ -31,8 +31,10 @@ def _follow(loc: tuple[Any, ...], data: Any) -> tuple[str | int, ...]:
         if isinstance(current, Mapping) and item in current:
             current = current[item]
             parts.append(item)
-        elif isinstance(current, (list, tuple)) and isinstance(item, int) and 0 <= item < len(
-            current
+        elif (
+            isinstance(current, (list, tuple))
+            and isinstance(item, int)
+            and 0 <= item < len(current)
         ):
             current = current[item]
             parts.append(item)

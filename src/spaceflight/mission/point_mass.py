@@ -6,6 +6,7 @@ gives quantities with units, converted by :mod:`spaceflight.io.casefile`.
 
 from __future__ import annotations
 
+import re
 from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
@@ -217,12 +218,29 @@ class TargetingSpec(CaseModel):
     """What ``spaceflight target`` may adjust and what it must meet.
 
     ``free`` names guidance parameters: ``bank_start``, ``bank_end`` [rad],
-    ``aoa_offset`` [rad], ``aoa_scale`` [-]. Bounds are given per parameter in SI.
+    ``aoa_offset`` [rad], ``aoa_scale`` [-] and ``aoa_node_<i>`` (the i-th value of the
+    angle-of-attack table, [rad]). ``lower`` and ``upper`` give bounds per free
+    parameter in SI (radians for angles); defaults are documented in
+    :mod:`spaceflight.optimize.targeting`.
     """
 
-    free: list[Literal["bank_start", "bank_end", "aoa_offset", "aoa_scale"]] = ["bank_start", "bank_end"]
+    free: list[str] = ["bank_start", "bank_end"]
     lower: list[float] | None = None
     upper: list[float] | None = None
+
+    @model_validator(mode="after")
+    def _names(self) -> TargetingSpec:
+        allowed = {"bank_start", "bank_end", "aoa_offset", "aoa_scale"}
+        for name in self.free:
+            if name not in allowed and not re.fullmatch(r"aoa_node_\d+", name):
+                raise ValueError(
+                    f"free parameter {name!r}: allowed {sorted(allowed)} or 'aoa_node_<i>'"
+                )
+        for bound in ("lower", "upper"):
+            values = getattr(self, bound)
+            if values is not None and len(values) != len(self.free):
+                raise ValueError(f"{bound} has {len(values)} values for {len(self.free)} free parameters")
+        return self
 
 
 class PointMassCase(CaseModel):

@@ -78,12 +78,22 @@ def _spin_sweep(result: Result, plots: Path) -> list[Path]:
     with figure_style():
         fig, ax = new_figure()
         reached = table.dropna(subset=["time_to_threshold_s"])
-        ax.plot(reached["spin_rate_rpm"], reached["time_to_threshold_s"], "o-",
-                color=TRAJECTORY_COLOR, label="threshold reached")
+        ax.plot(
+            reached["spin_rate_rpm"],
+            reached["time_to_threshold_s"],
+            "o-",
+            color=TRAJECTORY_COLOR,
+            label="threshold reached",
+        )
         missed = table[table["time_to_threshold_s"].isna()]
         ymax = float(result.summary.get("duration_s", 9000.0))
-        ax.plot(missed["spin_rate_rpm"], np.full(len(missed), ymax), "v", color=SECOND_COLOR,
-                label="not reached within the run")
+        ax.plot(
+            missed["spin_rate_rpm"],
+            np.full(len(missed), ymax),
+            "v",
+            color=SECOND_COLOR,
+            label="not reached within the run",
+        )
         ax.set_xscale("symlog", linthresh=1e-3)
         ax.set_xlabel("spin rate [rpm]")
         ax.set_ylabel("time to 0.01 deg [s]")
@@ -110,10 +120,20 @@ def _pid_sweep(result: Result, plots: Path) -> list[Path]:
             ax.set_title(f"{label} (blank: unstable or not settled)")
             paths.append(save_figure(fig, plots / name))
         fig, ax = new_figure()
-        ax.plot(boundary["kd"], boundary["largest_stable_ki"], "o", color=TRAJECTORY_COLOR,
-                label="simulated (bisection)")
-        ax.plot(boundary["kd"], boundary["routh_largest_stable_ki"], "-", color=SECOND_COLOR,
-                label="Routh: kp kd / I3")
+        ax.plot(
+            boundary["kd"],
+            boundary["largest_stable_ki"],
+            "o",
+            color=TRAJECTORY_COLOR,
+            label="simulated (bisection)",
+        )
+        ax.plot(
+            boundary["kd"],
+            boundary["routh_largest_stable_ki"],
+            "-",
+            color=SECOND_COLOR,
+            label="Routh: kp kd / I3",
+        )
         ax.set_xlabel("kd [N m s/rad]")
         ax.set_ylabel("largest stable ki [N m/(rad s)]")
         ax.set_title("PID stability boundary (Fig. 9)")
@@ -126,7 +146,9 @@ def _damper_sweep(result: Result, plots: Path) -> list[Path]:
     table = result.extras["damper_sweep"]
     with figure_style():
         fig, ax = new_figure()
-        ax.plot(table["damper_angle_deg"], table["final_nutation_deg"], "o-", color=TRAJECTORY_COLOR)
+        ax.plot(
+            table["damper_angle_deg"], table["final_nutation_deg"], "o-", color=TRAJECTORY_COLOR
+        )
         ax.set_xlabel("damper axis angle from body 2-axis [deg]")
         ax.set_ylabel("final nutation [deg]")
         ax.set_title("Final nutation against damper orientation (Fig. 13)")

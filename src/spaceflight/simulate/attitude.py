@@ -26,7 +26,6 @@ import numpy as np
 import pandas as pd
 
 from spaceflight.control.pid import (
-    PID_GAIN_SIZE,
     largest_stable_integral_gain,
     pid_closed_loop_function,
     pid_control_function,
@@ -147,8 +146,11 @@ def initial_rigid_state(case: AttitudeCase, inertia_B: np.ndarray | None = None)
     """``[q_BR, omega_BI_B]`` at t = 0."""
     inertia = inertia_matrix(case) if inertia_B is None else inertia_B
     dcm = _initial_dcm(case)
-    q = (np.asarray(case.initial.quaternion, dtype=float) if case.initial.quaternion
-         else dcm_to_q(dcm))
+    q = (
+        np.asarray(case.initial.quaternion, dtype=float)
+        if case.initial.quaternion
+        else dcm_to_q(dcm)
+    )
     return np.concatenate([q, _initial_omega(case, dcm, inertia)])
 
 
@@ -210,17 +212,22 @@ def nutation_angle(dcm_BR: np.ndarray) -> np.ndarray:
 
 
 def attitude_columns(
-    times: np.ndarray, dcm_BR: np.ndarray, q_BR: np.ndarray, omega_BI_B: np.ndarray,
+    times: np.ndarray,
+    dcm_BR: np.ndarray,
+    q_BR: np.ndarray,
+    omega_BI_B: np.ndarray,
     euler_angles: bool = True,
 ) -> pd.DataFrame:
     """The common attitude trajectory columns (see the module docstring)."""
     cols: dict[str, np.ndarray] = {"time_s": times}
     cols["nutation_angle_deg"] = np.degrees(nutation_angle(dcm_BR))
     if euler_angles:
-        e313 = np.array([dcm_to_euler(a, "3-1-3", allow_singular=True, dcm_tolerance=1e-5)
-                         for a in dcm_BR])
-        e213 = np.array([dcm_to_euler(a, "2-1-3", allow_singular=True, dcm_tolerance=1e-5)
-                         for a in dcm_BR])
+        e313 = np.array(
+            [dcm_to_euler(a, "3-1-3", allow_singular=True, dcm_tolerance=1e-5) for a in dcm_BR]
+        )
+        e213 = np.array(
+            [dcm_to_euler(a, "2-1-3", allow_singular=True, dcm_tolerance=1e-5) for a in dcm_BR]
+        )
         cols["precession_angle_deg"] = np.degrees(e313[:, 0])
         cols["spin_angle_deg"] = np.degrees(e313[:, 2])
         for k in range(3):
@@ -232,9 +239,7 @@ def attitude_columns(
     return pd.DataFrame(cols)
 
 
-def settling_metrics(
-    times: np.ndarray, amplitude: np.ndarray, fraction: float = 0.1
-) -> float:
+def settling_metrics(times: np.ndarray, amplitude: np.ndarray, fraction: float = 0.1) -> float:
     """Time after which ``amplitude`` stays below ``fraction`` of its initial value [s]
     (NaN when it has not settled by the end of the run)."""
     limit = fraction * amplitude[0]
@@ -256,8 +261,16 @@ def _rigid_result(case: AttitudeCase) -> Result:
     p = rigid_body_parameters(case, inertia)
     x0 = initial_rigid_state(case, inertia)
     sim = case.simulation
-    run = propagate(rigid_body_function(), x0, p, sim.duration, sim.output_interval,
-                    sim.step, sim.integrator, sim.tolerance)
+    run = propagate(
+        rigid_body_function(),
+        x0,
+        p,
+        sim.duration,
+        sim.output_interval,
+        sim.step,
+        sim.integrator,
+        sim.tolerance,
+    )
     out = rigid_body_outputs_function().map(len(run.times))
     dcm, _, energy, h_B, _, _ = out(run.states.T, np.zeros(3), p)
     dcm = np.asarray(dcm).T.reshape(-1, 3, 3).transpose(0, 2, 1)
@@ -265,8 +278,13 @@ def _rigid_result(case: AttitudeCase) -> Result:
     traj["kinetic_energy_J"] = np.asarray(energy).ravel()
     traj["angular_momentum_Nms"] = np.linalg.norm(np.asarray(h_B).T, axis=1)
     extra = {"inertia_kg_m2": np.diag(inertia).tolist(), "integrator": sim.integrator}
-    return Result(case.name, "attitude", traj,
-                  make_summary(case.name, traj, extra=extra, failure=run.failure), run.failure)
+    return Result(
+        case.name,
+        "attitude",
+        traj,
+        make_summary(case.name, traj, extra=extra, failure=run.failure),
+        run.failure,
+    )
 
 
 def _pid_result(case: AttitudeCase) -> Result:
@@ -278,16 +296,27 @@ def _pid_result(case: AttitudeCase) -> Result:
     p = np.concatenate([p_rb, gains])
     x0 = np.concatenate([np.asarray(ctrl.initial_euler_213), [0.0, 0.0, 0.0], np.zeros(3)])
     sim = case.simulation
-    run = propagate(pid_closed_loop_function(), x0, p, sim.duration, sim.output_interval,
-                    sim.step, sim.integrator, sim.tolerance, quaternion_slice=None)
+    run = propagate(
+        pid_closed_loop_function(),
+        x0,
+        p,
+        sim.duration,
+        sim.output_interval,
+        sim.step,
+        sim.integrator,
+        sim.tolerance,
+        quaternion_slice=None,
+    )
     failure = run.failure
     # Euler angles near the 2-1-3 singularity: the run is meaningless beyond it
     near = np.nonzero(np.abs(run.states[:, 1]) > math.radians(85.0))[0]
     states, times = run.states, run.times
     if near.size:
         k = int(near[0])
-        failure = (f"2-1-3 Euler angles reached the singularity |theta2| > 85 deg at "
-                   f"t = {times[k]:.6g} s (the loop diverged)")
+        failure = (
+            f"2-1-3 Euler angles reached the singularity |theta2| > 85 deg at "
+            f"t = {times[k]:.6g} s (the loop diverged)"
+        )
         states, times = states[: k + 1], times[: k + 1]
     ctrl_f = pid_control_function().map(len(times))
     torque, dcm = ctrl_f(states.T, p)
@@ -307,8 +336,11 @@ def _pid_result(case: AttitudeCase) -> Result:
         effort_tenth = float(np.trapezoid(np.sum(np.abs(torque[mask]), axis=1), times[mask]))
     else:
         effort_tenth = float("nan")
-    routh = (largest_stable_integral_gain(ctrl.kp, ctrl.kd, float(np.max(np.diag(inertia))))
-             if ctrl.kp > 0 and ctrl.kd > 0 else 0.0)
+    routh = (
+        largest_stable_integral_gain(ctrl.kp, ctrl.kd, float(np.max(np.diag(inertia))))
+        if ctrl.kp > 0 and ctrl.kd > 0
+        else 0.0
+    )
     routh_stable = bool(ctrl.kp > 0 and ctrl.kd > 0 and ctrl.ki < routh)
     growing = bool(amplitude[-1] > amplitude[0]) if len(amplitude) else True
     stable = failure is None and not growing and routh_stable
@@ -325,8 +357,13 @@ def _pid_result(case: AttitudeCase) -> Result:
             f"gains kp={ctrl.kp:g}, ki={ctrl.ki:g}, kd={ctrl.kd:g} destabilise the loop "
             f"(Routh: stable only for 0 < ki < kp*kd/I = {routh:g})"
         )
-    return Result(case.name, "attitude", traj,
-                  make_summary(case.name, traj, extra=extra, failure=failure), failure)
+    return Result(
+        case.name,
+        "attitude",
+        traj,
+        make_summary(case.name, traj, extra=extra, failure=failure),
+        failure,
+    )
 
 
 def damper_parameters(case: AttitudeCase, damper: DamperSection | None = None) -> np.ndarray:
@@ -384,7 +421,9 @@ def damper_parameters(case: AttitudeCase, damper: DamperSection | None = None) -
     return p
 
 
-def initial_damper_state(case: AttitudeCase, p: np.ndarray, damper: DamperSection | None = None) -> np.ndarray:
+def initial_damper_state(
+    case: AttitudeCase, p: np.ndarray, damper: DamperSection | None = None
+) -> np.ndarray:
     """``[q_BR, p, h, p_n, xi]`` at t = 0: system centre of mass at rest (p from v chosen
     so), ``omega`` from [initial] with the neutral-position inertia, and the damper's
     initial displacement and rate."""
@@ -398,7 +437,9 @@ def initial_damper_state(case: AttitudeCase, p: np.ndarray, damper: DamperSectio
     q = np.asarray(case.initial.quaternion) if case.initial.quaternion else dcm_to_q(dcm)
     omega = _initial_omega(case, dcm, inertia_neutral)
     xi, xi_dot = d.initial_displacement, d.initial_rate
-    mass_matrix = np.asarray(ca.Function("M", [], [damper_mass_matrix(ca.DM(xi), ca.DM(p))])()["o0"])
+    mass_matrix = np.asarray(
+        ca.Function("M", [], [damper_mass_matrix(ca.DM(xi), ca.DM(p))])()["o0"]
+    )
     # choose v so that the linear momentum is zero (system centre of mass at rest)
     if case.initial.spin_reference == "momentum" and case.initial.omega_BI_B is None:
         # p = 0 and h (about the system centre of mass) along the ecliptic normal
@@ -418,20 +459,40 @@ def _damper_result(case: AttitudeCase) -> Result:
     p = damper_parameters(case)
     x0 = initial_damper_state(case, p)
     sim = case.simulation
-    run = propagate(damper_function(), x0, p, sim.duration, sim.output_interval,
-                    sim.step, sim.integrator, sim.tolerance)
+    run = propagate(
+        damper_function(),
+        x0,
+        p,
+        sim.duration,
+        sim.output_interval,
+        sim.step,
+        sim.integrator,
+        sim.tolerance,
+    )
     out = damper_outputs_function().map(len(run.times))
     dcm, omega, _, _, energy, h_R = out(run.states.T, p)
     dcm = np.asarray(dcm).T.reshape(-1, 3, 3).transpose(0, 2, 1)
-    traj = attitude_columns(run.times, dcm, run.states[:, 0:4], np.asarray(omega).T,
-                            euler_angles=len(run.times) <= 20_001)
+    traj = attitude_columns(
+        run.times,
+        dcm,
+        run.states[:, 0:4],
+        np.asarray(omega).T,
+        euler_angles=len(run.times) <= 20_001,
+    )
     traj["damper_displacement_m"] = run.states[:, 11]
     traj["total_energy_J"] = np.asarray(energy).ravel()
     traj["angular_momentum_Nms"] = np.linalg.norm(run.states[:, 7:10], axis=1)
-    extra = {"final_nutation_deg": float(traj["nutation_angle_deg"].iloc[-1]),
-             "initial_nutation_deg": float(traj["nutation_angle_deg"].iloc[0])}
-    return Result(case.name, "attitude", traj,
-                  make_summary(case.name, traj, extra=extra, failure=run.failure), run.failure)
+    extra = {
+        "final_nutation_deg": float(traj["nutation_angle_deg"].iloc[-1]),
+        "initial_nutation_deg": float(traj["nutation_angle_deg"].iloc[0]),
+    }
+    return Result(
+        case.name,
+        "attitude",
+        traj,
+        make_summary(case.name, traj, extra=extra, failure=run.failure),
+        run.failure,
+    )
 
 
 def simulate_attitude_case(case: AttitudeCase) -> Result:

@@ -96,9 +96,20 @@ def compile_function(function: ca.Function) -> ca.Function:
             if not library.exists():
                 partial = cache / f"{name}_{digest}.{os.getpid()}.tmp.so"
                 subprocess.run(
-                    [compiler, "-O3", "-march=native", "-fPIC", "-shared",
-                     str(Path(tmp) / c_file), "-o", str(partial), "-lm"],
-                    check=True, capture_output=True, timeout=600,
+                    [
+                        compiler,
+                        "-O3",
+                        "-march=native",
+                        "-fPIC",
+                        "-shared",
+                        str(Path(tmp) / c_file),
+                        "-o",
+                        str(partial),
+                        "-lm",
+                    ],
+                    check=True,
+                    capture_output=True,
+                    timeout=600,
                 )
                 os.replace(partial, library)
         return ca.external(name, str(library))
@@ -135,8 +146,9 @@ def rk4_propagator(
     h = ca.MX.sym("dt")
     sample = ca.Function("rk4_sample", [x, u, p, h], [norm(chunk(x, u, p, h))])
     whole = sample.mapaccum(f"rk4_{f.name()}_{steps_per_sample}x{n_samples}", n_samples, [0], [0])
-    whole = ca.Function(whole.name(), whole.mx_in(), whole.call(whole.mx_in()),
-                        ["x0", "u", "p", "dt"], ["x"])
+    whole = ca.Function(
+        whole.name(), whole.mx_in(), whole.call(whole.mx_in()), ["x0", "u", "p", "dt"], ["x"]
+    )
     return compile_function(whole) if compiled else whole
 
 
@@ -172,11 +184,18 @@ def cvodes_propagate(
     t = ca.SX.sym("t")
     ode = f(t, x, pu[0 : f.size1_in(2)], pu[f.size1_in(2) :])
     integ = ca.integrator(
-        "attitude_cvodes", "cvodes", {"x": x, "p": pu, "t": t, "ode": ode},
-        float(times[0]), [float(v) for v in times[1:]],
-        {"abstol": atol, "reltol": rtol, "max_num_steps": 100_000_000,
-         "linear_multistep_method": method, "nonlinear_solver_iteration": (
-             "functional" if method == "adams" else "newton")},
+        "attitude_cvodes",
+        "cvodes",
+        {"x": x, "p": pu, "t": t, "ode": ode},
+        float(times[0]),
+        [float(v) for v in times[1:]],
+        {
+            "abstol": atol,
+            "reltol": rtol,
+            "max_num_steps": 100_000_000,
+            "linear_multistep_method": method,
+            "nonlinear_solver_iteration": ("functional" if method == "adams" else "newton"),
+        },
     )
     out = integ(x0=x0, p=np.concatenate([np.ravel(u), np.ravel(p)]))
     return np.asarray(out["xf"])

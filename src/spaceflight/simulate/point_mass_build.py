@@ -26,8 +26,6 @@ from spaceflight.vehicle.hermes import hermes_aero_table
 
 G0 = 9.80665  # standard gravity, [m/s^2] (CGPM 1901)
 
-GUIDANCE_NAMES: tuple[str, ...] = ("aoa_offset", "aoa_scale", "bank_start", "bank_end", "bank_sign")
-PARAMETER_LAYOUT: tuple[str, ...] = PARAMETER_NAMES + GUIDANCE_NAMES
 
 OUTPUT_NAMES: tuple[str, ...] = (
     "time_s", "altitude_m", "latitude_deg", "longitude_deg", "velocity_mps", "mach",
@@ -115,17 +113,28 @@ class PointMassSystem:
             return point_mass_cartesian
         return point_mass_spherical
 
-    def nominal_parameters(self) -> np.ndarray:
-        """Parameter vector in :data:`PARAMETER_LAYOUT` order, nominal values."""
-        values = {"density_scale": 1.0, "lift_scale": 1.0, "drag_scale": 1.0, "bank_sign": 1.0}
+    def _nominal(self) -> dict[str, float]:
+        values = {n: 1.0 for n in PARAMETER_NAMES}
         values |= self.schedule.parameters() | self.bank.parameters()
-        return np.array([values[n] for n in PARAMETER_LAYOUT])
+        values["bank_sign"] = 1.0
+        return values
+
+    @property
+    def parameter_names(self) -> tuple[str, ...]:
+        """Names of the parameter vector ``p``: the model's dispersion factors
+        (``PARAMETER_NAMES``), the guidance laws' tunable parameters and ``bank_sign``."""
+        return tuple(self._nominal())
+
+    def nominal_parameters(self) -> np.ndarray:
+        """Parameter vector in :attr:`parameter_names` order, nominal values."""
+        return np.array(list(self._nominal().values()))
 
     def _symbolic(self):
         t = ca.SX.sym("t")
         x = ca.SX.sym("x", self.formulation.LAYOUT.size)
-        p = ca.SX.sym("p", len(PARAMETER_LAYOUT))
-        g = {n: p[i] for i, n in enumerate(PARAMETER_LAYOUT)}
+        names = self.parameter_names
+        p = ca.SX.sym("p", len(names))
+        g = {n: p[i] for i, n in enumerate(names)}
         cond = self.formulation.conditions(self.model, t, x, p)
         alpha = self.schedule.command(cond, g)
         bank = self.bank.command(cond, g)
@@ -177,7 +186,7 @@ class PointMassSystem:
             exprs.append(cond["altitude"] - interface)
         if self.reversal is not None:
             specs.append(EventSpec("bank_reversal", -1, "flip",
-                                   flip_index=PARAMETER_LAYOUT.index("bank_sign")))
+                                   flip_index=self.parameter_names.index("bank_sign")))
             exprs.append(self.reversal.event(cond, g))
         if self.case.simulation.formulation == "spherical":
             specs.append(EventSpec(

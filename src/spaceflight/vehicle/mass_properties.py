@@ -229,7 +229,9 @@ def check_inertia(
     if arr.shape == (3,):
         arr = np.diag(arr)
     if arr.shape != (3, 3) or not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be 3 principal moments or a finite 3x3 tensor, got {inertia!r}")
+        raise ValueError(
+            f"{name} must be 3 principal moments or a finite 3x3 tensor, got {inertia!r}"
+        )
     scale = float(np.max(np.abs(arr))) or 1.0
     if not np.allclose(arr, arr.T, rtol=0.0, atol=1e-12 * scale):
         raise ValueError(f"{name} must be symmetric, got {arr.tolist()!r}")
@@ -310,9 +312,7 @@ def composite(components: Sequence[Component]) -> MassProperties:
         d = r - r_cm
         inertia += comp.inertia_matrix() + m * (d @ d * np.eye(3) - np.outer(d, d))
     inertia = 0.5 * (inertia + inertia.T)
-    return MassProperties(
-        total, r_cm, check_inertia(inertia, "composite inertia", allow_zero=True)
-    )
+    return MassProperties(total, r_cm, check_inertia(inertia, "composite inertia", allow_zero=True))
 
 
 def isee3_components() -> list[Component]:
