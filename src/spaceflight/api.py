@@ -40,7 +40,7 @@ __all__ = [
 #: case kind -> "module:function" that runs a case of that kind and returns a Result.
 RUNNERS: dict[str, str] = {
     "point-mass": "spaceflight.simulate.point_mass:run_point_mass_case",
-    "attitude": "spaceflight.simulate.attitude:run_attitude_case",
+    "attitude": "spaceflight.analysis.attitude_sweeps:run_attitude_case",
     "cr3bp": "spaceflight.simulate.cr3bp:run_cr3bp_case",
     "cr3bp-halo": "spaceflight.analysis.halo:run_halo_case",
     "attitude-stability": "spaceflight.analysis.attitude_stability:run_attitude_stability_case",

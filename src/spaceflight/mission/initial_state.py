@@ -76,6 +76,24 @@ def _altitude_on_orbit(model: PointMassModel, elements: OrbitalElements, nu: flo
     return float(model.shape.altitude(radius, float(np.arcsin(r_I[2] / radius))))
 
 
+def _anomaly_at_altitude(model: PointMassModel, elements: OrbitalElements, altitude: float) -> float:
+    """True anomaly where the orbit passes ``altitude`` on the branch of ``elements``.
+
+    The ascending branch is :math:`\\nu \\in (0, \\pi)`, the descending one
+    :math:`(\\pi, 2\\pi)`; the geodetic altitude is monotonic on each.
+    """
+    nu = elements.true_anomaly % (2.0 * np.pi)
+    lo, hi = (1e-9, np.pi - 1e-9) if nu < np.pi else (np.pi + 1e-9, 2.0 * np.pi - 1e-9)
+    f = lambda v: _altitude_on_orbit(model, elements, v) - altitude  # noqa: E731
+    if f(lo) * f(hi) > 0.0:
+        raise ValueError(
+            f"initial.start_altitude {altitude / 1e3:.1f} km is not crossed by the elements' orbit "
+            f"(altitudes {f(lo) / 1e3 + altitude / 1e3:.1f} to {f(hi) / 1e3 + altitude / 1e3:.1f} km "
+            "on this branch)"
+        )
+    return float(brentq(f, lo, hi, xtol=1e-13))
+
+
 def orbit_initial_state(spec: OrbitInitial, model: PointMassModel, mass: float,
                         earth_rotation_angle: float) -> InitialState:
     """Start state from classical elements, optionally after a de-orbit burn.
@@ -108,6 +126,9 @@ def orbit_initial_state(spec: OrbitInitial, model: PointMassModel, mass: float,
                 f"surface (polar radius {model.shape.polar_radius / 1e3:.1f} km); set "
                 "initial.allow_subsurface_periapsis = true for a suborbital start"
             )
+        if spec.start_altitude is not None:
+            elements = replace(elements, true_anomaly=_anomaly_at_altitude(
+                model, elements, spec.start_altitude))
         cs = elements.to_cartesian(mu)
         return _from_inertial(model, cs.position, cs.velocity, 0.0, earth_rotation_angle, mass, 0.0, 0.0)
     cs = elements.to_cartesian(mu)

@@ -81,7 +81,10 @@ class OrbitInitial(CaseModel):
     With ``deorbit_periapsis_altitude`` set, an impulsive burn at the given true anomaly
     lowers the periapsis to that altitude (re-entry study Table 3) and the run starts
     where the descending arc reaches ``interface_altitude``. Without it, the run starts
-    at the elements' own position (re-entry study Table 4).
+    at the elements' own position (re-entry study Table 4), or, with ``start_altitude``,
+    where the elements' orbit passes that altitude on the branch (ascending or
+    descending) that ``true_anomaly`` lies on: Table 4's true anomaly puts the vehicle
+    near 122 km while the text jettisons it at 60 km (see docs/validation.md).
     """
 
     type: Literal["orbit"] = "orbit"
@@ -94,6 +97,7 @@ class OrbitInitial(CaseModel):
     deorbit_periapsis_altitude: Length | None = None
     interface_altitude: Length = 120e3
     allow_subsurface_periapsis: bool = False
+    start_altitude: Length | None = None
 
 
 class SphericalInitial(CaseModel):

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from spaceflight.simulate.codegen import compile_function
 from spaceflight.simulate.events import EventSpec, crossed, locate
 from spaceflight.simulate.integrators import (
     IntegratorSettings,
@@ -62,21 +63,42 @@ class Integration:
 
 
 @dataclass
-class _Compiled:
+class Compiled:
+    """The Functions the loop calls, built once per (system, settings).
+
+    ``step``, ``single``, ``events`` and ``outputs`` are compiled to C where a compiler
+    exists (:mod:`spaceflight.simulate.codegen`); ``backend`` says how they run.
+    """
+
+    step: ca.Function
     chunk: ca.Function
     single: ca.Function
+    events: ca.Function
+    outputs: ca.Function
     events_map: ca.Function
+    backend: str
 
 
 _CHUNK = 64
 
 
-def _compile(system: OdeSystem, settings: IntegratorSettings) -> _Compiled:
-    step = step_function(system.rhs, settings)
-    return _Compiled(
+def compile_system(system: OdeSystem, settings: IntegratorSettings, codegen: bool = True) -> Compiled:
+    """Build (and, where a C compiler exists, compile) the Functions of ``system``.
+
+    The chunk of ``_CHUNK`` steps chains the compiled step with ``mapaccum``.
+    """
+    step, backend = compile_function(step_function(system.rhs, settings), codegen)
+    single, _ = compile_function(single_step_function(system.rhs), codegen)
+    events, _ = compile_function(system.events, codegen)
+    outputs, _ = compile_function(system.outputs, codegen)
+    return Compiled(
+        step=step,
         chunk=chunk_function(step, _CHUNK),
-        single=single_step_function(system.rhs),
-        events_map=system.events.map(_CHUNK),
+        single=single,
+        events=events,
+        outputs=outputs,
+        events_map=events.map(_CHUNK),
+        backend=backend,
     )
 
 
@@ -88,7 +110,7 @@ def integrate(
     settings: IntegratorSettings,
     t0: float = 0.0,
     progress: Callable[[float], None] | None = None,
-    compiled: _Compiled | None = None,
+    compiled: Compiled | None = None,
 ) -> Integration:
     """Integrate ``system`` from ``(t0, x0)`` until a stop event, a failure or ``t_max``.
 
@@ -96,7 +118,7 @@ def integrate(
     (:func:`spaceflight.simulate.events.locate`), never by the output step. A non-finite
     state stops the run as a failure at the last finite point.
     """
-    c = compiled or _compile(system, settings)
+    c = compiled or compile_system(system, settings)
     tol = np.array([settings.rtol, settings.atol])
     p = np.asarray(p0, dtype=float).copy()
     params = [p.copy()]
@@ -104,7 +126,7 @@ def integrate(
     t = float(t0)
     times, states, segs = [t], [x.copy()], [0]
     specs = system.event_specs
-    e_prev = np.asarray(system.events(t, x, p)).ravel()
+    e_prev = np.asarray(c.events(t, x, p)).ravel()
     armed = [s.arm_margin is None for s in specs]
     events: list[Event] = []
     failure: str | None = None
@@ -169,7 +191,7 @@ def integrate(
         states.extend(rx[:, :k].T.copy())
         segs.extend([len(params) - 1] * k)
         t_a, x_a = (float(rt[k - 1]), rx[:, k - 1]) if k > 0 else (t, x)
-        t_e, x_e = locate(c.single, system.events, j, t_a, x_a, p, float(rt[k]) - t_a)
+        t_e, x_e = locate(c.single, c.events, j, t_a, x_a, p, float(rt[k]) - t_a)
         times.append(t_e)
         states.append(x_e)
         segs.append(len(params) - 1)
@@ -190,7 +212,7 @@ def integrate(
             times.append(t_e)
             states.append(x_e.copy())
             segs.append(len(params) - 1)
-        e_prev = np.asarray(system.events(t, x, p)).ravel()
+        e_prev = np.asarray(c.events(t, x, p)).ravel()
         e_prev[j] = 0.0  # the located crossing must not trigger again from its own root
         if progress is not None:
             progress(t)
@@ -204,8 +226,7 @@ def sample(
     system: OdeSystem,
     run: Integration,
     output_step: float,
-    compiled: _Compiled | None = None,
-    settings: IntegratorSettings | None = None,
+    compiled: Compiled | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Outputs on a regular grid plus every event time and the final time.
 
@@ -219,6 +240,7 @@ def sample(
     outputs : numpy.ndarray, shape (n, n_outputs)
     """
     single = compiled.single if compiled else single_step_function(system.rhs)
+    outputs = compiled.outputs if compiled else system.outputs
     t_first, t_last = run.times[0], run.times[-1]
     grid = np.arange(t_first, t_last, output_step)
     grid = np.union1d(grid, [e.time_s for e in run.events] + [t_last])
@@ -231,5 +253,5 @@ def sample(
     h = grid - t_k
     n = grid.size
     xs = np.asarray(single.map(n)(t_k, x_k, p_k, h))
-    ys = np.asarray(system.outputs.map(n)(grid, xs, p_k))
+    ys = np.asarray(outputs.map(n)(grid, xs, p_k))
     return grid, ys.T

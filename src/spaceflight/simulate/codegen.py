@@ -1,0 +1,69 @@
+"""Compile CasADi Functions to C where a compiler is present, with an on-disk cache.
+
+The simulator's step Function is code-generated once per model (``casadi.CodeGenerator``),
+compiled with the system C compiler and loaded back with ``casadi.external``. The
+shared library is cached under ``$SPACEFLIGHT_CACHE`` (default
+``~/.cache/spaceflight``) by a hash of the Function's serialisation, so later runs load
+it directly. Without a compiler (or on any build error) the Function is returned
+unchanged and evaluated by CasADi's virtual machine: same numbers, slower.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+import casadi as ca
+
+
+def cache_dir() -> Path:
+    """Directory of compiled model libraries."""
+    root = os.environ.get("SPACEFLIGHT_CACHE") or os.path.join(Path.home(), ".cache", "spaceflight")
+    return Path(root)
+
+
+def compiler() -> str | None:
+    """The C compiler used (``$CC``, else ``cc``/``gcc``), or None when there is none."""
+    for candidate in (os.environ.get("CC"), "cc", "gcc"):
+        if candidate and shutil.which(candidate):
+            return candidate
+    return None
+
+
+def compile_function(fn: ca.Function, enabled: bool = True) -> tuple[ca.Function, str]:
+    """Return a compiled equivalent of ``fn`` and how it is evaluated.
+
+    Returns
+    -------
+    function : casadi.Function
+        The compiled external Function, or ``fn`` itself.
+    backend : str
+        ``"c"`` (compiled), ``"vm"`` (no compiler, disabled, or build failed: the reason
+        follows after a colon).
+    """
+    if not enabled or os.environ.get("SPACEFLIGHT_NO_CODEGEN"):
+        return fn, "vm: code generation disabled"
+    cc = compiler()
+    if cc is None:
+        return fn, "vm: no C compiler found"
+    digest = hashlib.sha256(fn.serialize().encode()).hexdigest()[:20]
+    name = f"sf_{fn.name()}_{digest}"
+    library = cache_dir() / f"{name}.so"
+    try:
+        if not library.exists():
+            library.parent.mkdir(parents=True, exist_ok=True)
+            with tempfile.TemporaryDirectory() as tmp:
+                gen = ca.CodeGenerator(f"{name}.c", {"with_header": False})
+                gen.add(fn)
+                gen.generate(tmp + os.sep)
+                built = Path(tmp) / f"{name}.so"
+                subprocess.run([cc, "-O1", "-fPIC", "-shared", str(Path(tmp) / f"{name}.c"),
+                                "-o", str(built), "-lm"], check=True, capture_output=True, timeout=300)
+                shutil.move(str(built), library)  # atomic within one filesystem
+        return ca.external(fn.name(), str(library)), "c"
+    except (OSError, subprocess.SubprocessError, RuntimeError) as exc:
+        return fn, f"vm: compilation failed ({type(exc).__name__})"
