@@ -102,7 +102,6 @@ def integrate_batch(
         acc = ((rec[-2] > 0.5) & (rec[-1] > 0.0)).reshape(n, _CHUNK)
         ev = np.asarray(events_all(t_rec, x_rec, p_rep)).reshape(-1, n, _CHUNK)
         out = np.asarray(outputs_all(t_rec, x_rec, p_rep)).reshape(-1, n, _CHUNK)
-        peak[run] = np.maximum(peak[run], np.where(acc[None], out, -np.inf).max(axis=2).T)
         # crossings between consecutive records (a rejected step repeats its state)
         now = ev[terminal]
         before = np.concatenate((e_prev[terminal][:, run, None], now[:, :, :-1]), axis=2)
@@ -112,6 +111,11 @@ def integrate_batch(
         any_hit = hit.any(axis=0)  # (n, chunk)
         first_k = np.where(any_hit.any(axis=1), any_hit.argmax(axis=1), -1)
         e_prev[:, run] = ev[:, :, -1]
+        # peaks over the accepted steps before each run's terminal event (the event state
+        # itself enters through the end outputs)
+        before_end = np.arange(_CHUNK)[None, :] < np.where(first_k < 0, _CHUNK, first_k)[:, None]
+        valid = acc & before_end
+        peak[run] = np.maximum(peak[run], np.where(valid[None], out, -np.inf).max(axis=2).T)
         for r in np.flatnonzero(first_k < 0):
             i = run[r]
             z[:, i] = z_next[:, r]
