@@ -160,7 +160,8 @@ class NumpyPointMass:
     # ------------------------------------------------------------------ guidance
     def controls(self, t: float, mach: float) -> tuple[float, float]:
         m = min(max(mach, self.aoa_mach[0]), self.aoa_mach[-1])
-        alpha = self.aoa_scale * float(np.interp(m, self.aoa_mach, self.aoa_values)) + self.aoa_offset
+        table = float(np.interp(m, self.aoa_mach, self.aoa_values))
+        alpha = self.aoa_scale * table + self.aoa_offset
         frac = min(max((t - self.bank_t0) / (self.bank_t1 - self.bank_t0), 0.0), 1.0)
         return alpha, self.bank_start + (self.bank_end - self.bank_start) * frac
 

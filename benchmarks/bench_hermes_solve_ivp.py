@@ -1,0 +1,144 @@
+"""Benchmark: hermes-aoa-bank, compiled CasADi model vs SciPy solve_ivp with NumPy.
+
+Issue 2, sec. 10: ``hermes-aoa-bank``, adaptive at rtol 1e-8, wall time after the model
+is built, against a plain SciPy ``solve_ivp`` (RK45, rtol = atol = 1e-8) with a NumPy
+right-hand side of the same equations (``benchmarks/numpy_point_mass.py``) and the same
+terminal event (altitude 10 km): target >= 20x. Also the whole ``spaceflight run``
+process (target < 3 s), with and without plots.
+
+Timed: only the integration from the interface to the 10 km event.
+Not timed: case loading, ``build_system``, ``.functions`` and the compilation of the
+integrator's step/chunk Functions (package); building the interpolators (baseline).
+
+Usage::
+
+    python benchmarks/bench_hermes_solve_ivp.py [--repeat 5] [--cli-repeat 3] [--skip-cli]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from scipy.integrate import solve_ivp
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from numpy_point_mass import NumpyPointMass  # noqa: E402
+
+from spaceflight.io.casefile import load_case  # noqa: E402
+from spaceflight.mission.initial_state import initial_state  # noqa: E402
+from spaceflight.simulate import engine  # noqa: E402
+from spaceflight.simulate.point_mass import settings_of  # noqa: E402
+from spaceflight.simulate.point_mass_build import build_system  # noqa: E402
+
+CASE = "hermes-aoa-bank"
+TARGET_RATIO = 20.0
+TARGET_CLI_S = 3.0
+
+
+def best_of(n: int, fn) -> tuple[float, object]:
+    best, out = float("inf"), None
+    for _ in range(n):
+        start = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - start)
+    return best, out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--cli-repeat", type=int, default=3)
+    parser.add_argument("--skip-cli", action="store_true")
+    args = parser.parse_args()
+
+    case = load_case(CASE)
+    assert case.simulation.formulation == "spherical" and case.simulation.integrator == "dopri5"
+    settings = settings_of(case)
+    t0 = time.perf_counter()
+    system = build_system(case)
+    fns = system.functions
+    compiled = engine.compile_system(fns, settings)
+    build_s = time.perf_counter() - t0
+    vm = engine.compile_system(fns, settings, codegen=False)
+    x0 = initial_state(case, system.model).state_vector("spherical")
+    p = system.nominal_parameters()
+    t_max = case.events.max_time
+    print(f"case {CASE}: dopri5 rtol {settings.rtol:g} atol {settings.atol:g}, "
+          f"max_step {settings.max_step:g} s; build + compile (not timed) {build_s:.2f} s, "
+          f"backend {compiled.backend!r}")
+
+    def package_run():
+        return engine.integrate(fns, x0, p, t_max, settings, compiled=compiled)
+
+    def package_run_vm():
+        return engine.integrate(fns, x0, p, t_max, settings, compiled=vm)
+
+    package_run()  # warm-up
+    t_pkg, run = best_of(args.repeat, package_run)
+    package_run_vm()
+    t_pkg_vm, _ = best_of(args.repeat, package_run_vm)
+    t_end_pkg = run.events[-1].time_s
+    print(f"spaceflight engine.integrate: best of {args.repeat}: {t_pkg * 1e3:.1f} ms "
+          f"({len(run.times) - 1} accepted, {run.steps_rejected} rejected steps); "
+          f"final event {run.events[-1].name} at {t_end_pkg:.3f} s")
+    print(f"  (same on CasADi's virtual machine, no C code generation: {t_pkg_vm * 1e3:.1f} ms)")
+
+    baseline = NumpyPointMass.from_system(system)
+
+    def event(t, x):
+        return baseline.target_event(t, x)
+
+    event.terminal = True
+    event.direction = -1
+
+    def scipy_run():
+        return solve_ivp(baseline, (0.0, t_max), x0, method="RK45", rtol=1e-8, atol=1e-8,
+                         events=event, max_step=settings.max_step)
+
+    t_sp, sol = best_of(args.repeat, scipy_run)
+    t_end_sp = float(sol.t_events[0][0])
+    print(f"scipy solve_ivp RK45 + NumPy rhs: best of {args.repeat}: {t_sp * 1e3:.1f} ms "
+          f"({sol.nfev} rhs calls, {sol.t.size - 1} steps); 10 km event at {t_end_sp:.3f} s")
+    diff = abs(t_end_sp - t_end_pkg)
+    sane = diff < 1.0
+    print(f"sanity: final times differ by {diff:.2e} s ({'OK' if sane else 'MISMATCH'}, < 1 s); "
+          f"final speed {run.states[-1][3]:.2f} vs {sol.y[3, -1]:.2f} m/s")
+    ratio = t_sp / t_pkg
+    verdict = "meets" if ratio >= TARGET_RATIO else "MISSES"
+    print(f"ratio solve_ivp / spaceflight = {ratio:.1f}x ({verdict} the >= {TARGET_RATIO:.0f}x "
+          f"target); virtual machine: {t_sp / t_pkg_vm:.1f}x")
+
+    if args.skip_cli:
+        return
+    exe = shutil.which("spaceflight") or str(Path(sys.executable).with_name("spaceflight"))
+    if not Path(exe).exists():
+        print("spaceflight CLI not found: whole-process timing skipped")
+        return
+    out = Path(tempfile.mkdtemp(prefix="bench_hermes_"))
+    env = dict(os.environ, MPLBACKEND="Agg")
+    for label, extra in (("--no-plots", ["--no-plots"]), ("with plots", [])):
+        cmd = [exe, "run", CASE, "--out", str(out / label.strip("-").replace(" ", "_")), *extra]
+
+        def cli(cmd=cmd):
+            done = subprocess.run(cmd, capture_output=True, text=True, env=env)
+            if done.returncode not in (0, 1):
+                raise RuntimeError(f"{' '.join(cmd)} exited {done.returncode}: {done.stderr}")
+            return done.returncode
+
+        t_cli, code = best_of(args.cli_repeat, cli)
+        verdict = "meets" if t_cli < TARGET_CLI_S else "MISSES"
+        print(f"`spaceflight run {CASE} {' '.join(extra)}`: best of {args.cli_repeat}: "
+              f"{t_cli:.2f} s, exit {code} ({verdict} the < {TARGET_CLI_S:.0f} s target)")
+    shutil.rmtree(out, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()
