@@ -3,8 +3,10 @@
 Issue 2, sec. 10: ``hermes-aoa-bank``, adaptive at rtol 1e-8, wall time after the model
 is built, against a plain SciPy ``solve_ivp`` (RK45, rtol = atol = 1e-8) with a NumPy
 right-hand side of the same equations (``benchmarks/numpy_point_mass.py``) and the same
-terminal event (altitude 10 km): target >= 20x. Also the whole ``spaceflight run``
-process (target < 3 s), with and without plots.
+terminal event (altitude 10 km): target >= 20x. Two baselines are timed: the aerodynamic
+table through ``scipy.interpolate.RegularGridInterpolator`` (as the issue's brief asks),
+and through a hand-written bilinear interpolation (a tuned NumPy baseline). Also the
+whole ``spaceflight run`` process (target < 3 s), with and without plots.
 
 Timed: only the integration from the interface to the 10 km event.
 Not timed: case loading, ``build_system``, ``.functions`` and the compilation of the
@@ -91,30 +93,33 @@ def main() -> None:
           f"final event {run.events[-1].name} at {t_end_pkg:.3f} s")
     print(f"  (same on CasADi's virtual machine, no C code generation: {t_pkg_vm * 1e3:.1f} ms)")
 
-    baseline = NumpyPointMass.from_system(system)
+    baselines = (("RegularGridInterpolator aero", False), ("hand-written bilinear aero", True))
+    for label, hand in baselines:
+        baseline = NumpyPointMass.from_system(system, hand_bilinear=hand)
 
-    def event(t, x):
-        return baseline.target_event(t, x)
+        def event(t, x, baseline=baseline):
+            return baseline.target_event(t, x)
 
-    event.terminal = True
-    event.direction = -1
+        event.terminal = True
+        event.direction = -1
 
-    def scipy_run():
-        return solve_ivp(baseline, (0.0, t_max), x0, method="RK45", rtol=1e-8, atol=1e-8,
-                         events=event, max_step=settings.max_step)
+        def scipy_run(baseline=baseline, event=event):
+            return solve_ivp(baseline, (0.0, t_max), x0, method="RK45", rtol=1e-8, atol=1e-8,
+                             events=event, max_step=settings.max_step)
 
-    t_sp, sol = best_of(args.repeat, scipy_run)
-    t_end_sp = float(sol.t_events[0][0])
-    print(f"scipy solve_ivp RK45 + NumPy rhs: best of {args.repeat}: {t_sp * 1e3:.1f} ms "
-          f"({sol.nfev} rhs calls, {sol.t.size - 1} steps); 10 km event at {t_end_sp:.3f} s")
-    diff = abs(t_end_sp - t_end_pkg)
-    sane = diff < 1.0
-    print(f"sanity: final times differ by {diff:.2e} s ({'OK' if sane else 'MISMATCH'}, < 1 s); "
-          f"final speed {run.states[-1][3]:.2f} vs {sol.y[3, -1]:.2f} m/s")
-    ratio = t_sp / t_pkg
-    verdict = "meets" if ratio >= TARGET_RATIO else "MISSES"
-    print(f"ratio solve_ivp / spaceflight = {ratio:.1f}x ({verdict} the >= {TARGET_RATIO:.0f}x "
-          f"target); virtual machine: {t_sp / t_pkg_vm:.1f}x")
+        t_sp, sol = best_of(args.repeat, scipy_run)
+        t_end_sp = float(sol.t_events[0][0])
+        print(f"scipy solve_ivp RK45 + NumPy rhs ({label}): best of {args.repeat}: "
+              f"{t_sp * 1e3:.1f} ms ({sol.nfev} rhs calls, {sol.t.size - 1} steps); "
+              f"10 km event at {t_end_sp:.3f} s")
+        diff = abs(t_end_sp - t_end_pkg)
+        sane = diff < 1.0
+        print(f"  sanity: final times differ by {diff:.2e} s ({'OK' if sane else 'MISMATCH'}, "
+              f"< 1 s); final speed {run.states[-1][3]:.3f} vs {sol.y[3, -1]:.3f} m/s")
+        ratio = t_sp / t_pkg
+        verdict = "meets" if ratio >= TARGET_RATIO else "MISSES"
+        print(f"  ratio solve_ivp / spaceflight = {ratio:.1f}x ({verdict} the >= "
+              f"{TARGET_RATIO:.0f}x target); against the virtual machine: {t_sp / t_pkg_vm:.1f}x")
 
     if args.skip_cli:
         return

@@ -20,13 +20,17 @@ for an unpowered glider:
   package uses a cubic B-spline); speed of sound sqrt(1.4 p / rho) as the package;
 * Hermes lift and drag from the package's grid (``hermes_aero_table().grids`` and
   ``.coefficients``) through ``scipy.interpolate.RegularGridInterpolator`` (linear,
-  inputs clamped to the grid as the package does);
+  inputs clamped to the grid as the package does) -- or, with ``hand_bilinear=True``,
+  through a hand-written bilinear interpolation of the same grid (``bisect`` + weights),
+  the faster choice a careful NumPy user would make (RegularGridInterpolator costs about
+  60 us per call, most of this right-hand side);
 * angle of attack linear in Mach (``numpy.interp``, clamped ends) and the bank law linear
   in time, both read from the built system's guidance laws.
 """
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 
@@ -82,9 +86,10 @@ class NumpyPointMass:
     bank_t0: float
     bank_t1: float
     target_altitude: float
+    hand_bilinear: bool = False
 
     @classmethod
-    def from_system(cls, system: PointMassSystem) -> NumpyPointMass:
+    def from_system(cls, system: PointMassSystem, hand_bilinear: bool = False) -> NumpyPointMass:
         model = system.model
         case = system.case
         if system.bank.variable != "time" or system.reversal is not None:
@@ -100,7 +105,7 @@ class NumpyPointMass:
             aoa_scale=system.schedule.scale, aoa_offset=system.schedule.offset,
             bank_start=system.bank.start_value, bank_end=system.bank.end_value,
             bank_t0=system.bank.start, bank_t1=system.bank.end,
-            target_altitude=case.events.target_altitude,
+            target_altitude=case.events.target_altitude, hand_bilinear=hand_bilinear,
         )
         table = hermes_aero_table(case.vehicle.aero_interpolation)
         mach_grid, alpha_grid = (np.asarray(g, float) for g in table.grids)
@@ -108,6 +113,9 @@ class NumpyPointMass:
         self._alpha_lim = (alpha_grid[0], alpha_grid[-1])
         self._cl = RegularGridInterpolator((mach_grid, alpha_grid), table.coefficients["CL"])
         self._cd = RegularGridInterpolator((mach_grid, alpha_grid), table.coefficients["CD"])
+        self._mach_grid, self._alpha_grid = mach_grid.tolist(), alpha_grid.tolist()
+        self._cl_rows = np.asarray(table.coefficients["CL"]).tolist()
+        self._cd_rows = np.asarray(table.coefficients["CD"]).tolist()
         upper = load_upper_table()
         self._z_up = upper["geometric_altitude_m"]
         self._lnp_up = np.log(upper["pressure_Pa"])
@@ -157,6 +165,25 @@ class NumpyPointMass:
         g_n = -3.0 * self.mu / r**2 * k * s * math.cos(lat)
         return g_r, g_n
 
+    def coefficients(self, mach: float, alpha: float) -> tuple[float, float]:
+        """CL, CD at clamped (Mach, alpha [rad])."""
+        m = min(max(mach, self._mach_lim[0]), self._mach_lim[1])
+        a = min(max(alpha, self._alpha_lim[0]), self._alpha_lim[1])
+        if not self.hand_bilinear:
+            point = np.array([[m, a]])
+            return float(self._cl(point)[0]), float(self._cd(point)[0])
+        mg, ag = self._mach_grid, self._alpha_grid
+        i = min(max(bisect.bisect_right(mg, m) - 1, 0), len(mg) - 2)
+        j = min(max(bisect.bisect_right(ag, a) - 1, 0), len(ag) - 2)
+        u = (m - mg[i]) / (mg[i + 1] - mg[i])
+        w = (a - ag[j]) / (ag[j + 1] - ag[j])
+        out = []
+        for rows in (self._cl_rows, self._cd_rows):
+            lo, hi = rows[i], rows[i + 1]
+            out.append((1 - u) * ((1 - w) * lo[j] + w * lo[j + 1])
+                       + u * ((1 - w) * hi[j] + w * hi[j + 1]))
+        return out[0], out[1]
+
     # ------------------------------------------------------------------ guidance
     def controls(self, t: float, mach: float) -> tuple[float, float]:
         m = min(max(mach, self.aoa_mach[0]), self.aoa_mach[-1])
@@ -172,11 +199,9 @@ class NumpyPointMass:
         rho, a = self.atmosphere(h)
         mach = v / a
         alpha, bank = self.controls(t, mach)
-        point = np.array([[min(max(mach, self._mach_lim[0]), self._mach_lim[1]),
-                           min(max(alpha, self._alpha_lim[0]), self._alpha_lim[1])]])
+        cl, cd_ = self.coefficients(mach, alpha)
         qs = 0.5 * rho * v * v * self.area
-        lift = qs * float(self._cl(point)[0])
-        drag = qs * float(self._cd(point)[0])
+        lift, drag = qs * cl, qs * cd_
         g_r, g_n = self.gravity(r, lat)
         om = self.omega
         sg, cg = math.sin(gam), math.cos(gam)

@@ -149,7 +149,7 @@ def test_circular_equatorial_orbit_stays_circular_with_kepler_period(formulation
     """Point-mass gravity, no rotation, no aerodynamics: a circular orbit at 500 km.
 
     Analytic solution (Curtis, *Orbital Mechanics for Engineering Students*, 3rd ed.,
-    2014, sec. 2.5, circular orbits): :math:`V = \\sqrt{\\mu/r}`,
+    2014, ch. 2, "Circular orbits"): :math:`V = \\sqrt{\\mu/r}`,
     :math:`T = 2\\pi\\sqrt{r^3/\\mu}` = 5676.98 s. The radius
     stays within 1 mm of r over one period and the vehicle is back at its start longitude
     at T within 1 ms.
@@ -187,7 +187,8 @@ def _eccentric_inclined_start() -> dict:
 def test_two_body_energy_and_polar_angular_momentum_are_conserved(formulation: str) -> None:
     """Point-mass gravity, no rotation: :math:`V^2/2 - \\mu/r` and :math:`h_z` constant.
 
-    Both are integrals of the two-body problem (Curtis 2014, secs. 2.3-2.4). Over
+    Both are integrals of the two-body problem (Curtis 2014, ch. 2, "Angular momentum
+    and the orbit formulas" and "The energy law"). Over
     one revolution of an inclined ellipse, at rtol = atol = 1e-12 the relative drift is
     ~1e-11; required: 1e-10 relative.
     """
@@ -260,7 +261,8 @@ def _geostationary_case(formulation: str) -> tuple[PointMassCase, float]:
 
 def test_geostationary_radius_matches_the_published_value() -> None:
     """r_GEO = (mu/Omega^2)^(1/3) = 42,164.17 km for mu = 398600.4418 km^3/s^2 and
-    Omega = 7.2921159e-5 rad/s (within 10 m); Curtis (2014), Example 2.5: 42,164 km."""
+    Omega = 7.2921159e-5 rad/s (within 10 m); Curtis (2014), ch. 2, "Circular orbits",
+    geostationary example: 42,164 km."""
     _, r_geo = _geostationary_case("cartesian")
     assert abs(r_geo - 42164.17e3) < 10.0
     assert abs(r_geo - 42164e3) < 500.0
@@ -274,8 +276,8 @@ def test_geostationary_radius_matches_the_published_value() -> None:
 )
 def test_body_at_rest_at_geostationary_radius_stays_put_cartesian() -> None:
     """In the rotating frame gravity balances the centrifugal term exactly at r_GEO
-    (Curtis 2014, sec. 2.5, Example 2.5): over one sidereal day (86164.1 s) the body stays within
-    1 m of its start and its Earth-relative speed below 1e-6 m/s."""
+    (Curtis 2014, ch. 2, "Circular orbits"): over one sidereal day (86164.1 s) the body
+    stays within 1 m of its start and its Earth-relative speed below 1e-6 m/s."""
     case, r_geo = _geostationary_case("cartesian")
     _, run = _fly_inert(case)
     assert run.failure is None

@@ -52,9 +52,11 @@ def conditions(model: PointMassModel, time: Expression, x: Expression, p: Expres
     speed = ca.norm_2(v_E)
     up, east, north, lat, lon = _local_axes(r_E)
     c = flight_conditions(model, radius, lat, speed, p)
+    v_up = ca.dot(v_E, up)
+    v_horizontal = ca.norm_2(v_E - v_up * up)
     c.update(
         time=time, radius=radius, longitude=lon, latitude=lat,
-        flight_path_angle=ca.asin(ca.dot(v_E, up) / speed),
+        flight_path_angle=ca.atan2(v_up, v_horizontal),
         heading=ca.atan2(ca.dot(v_E, east), ca.dot(v_E, north)),
         mass=x[6], r_E=r_E, v_E=v_E,
     )
@@ -96,7 +98,9 @@ def derivative(
     aero = aerodynamic_forces(model, cond, angle_of_attack, p)
     thrust, mass_flow = propulsive_force(model, cond["time"], cond)
 
-    v_hat = v_E / speed
+    # at zero Earth-relative speed the aerodynamic forces vanish (q = 0): the guard only
+    # keeps the unit vector finite there
+    v_hat = v_E / ca.fmax(speed, 1e-12)
     side = ca.cross(v_hat, r_E / cond["radius"])
     right = side / ca.sqrt(ca.dot(side, side) + 1e-300)
     lift_zero_bank = ca.cross(right, v_hat)

@@ -60,19 +60,12 @@ class VehicleSpec(CaseModel):
     """Vehicle: mass, reference area and aerodynamic database."""
 
     aerodynamics: Literal["hermes"] = "hermes"
-    mass: Mass = 16000.0
-    reference_area: Area = 73.0
-    reference_length: Length = 10.0
+    mass: Annotated[Mass, Field(gt=0.0)] = 16000.0
+    reference_area: Annotated[Area, Field(gt=0.0)] = 73.0
+    reference_length: Annotated[Length, Field(gt=0.0)] = 10.0
     aero_interpolation: Literal["linear", "smooth"] = "linear"
     aero_out_of_range: Literal["clamp", "error"] = "clamp"
     heating: HeatingSpec = HeatingSpec()
-
-    @model_validator(mode="after")
-    def _positive(self) -> VehicleSpec:
-        for name in ("mass", "reference_area", "reference_length"):
-            if getattr(self, name) <= 0:
-                raise ValueError(f"{name} must be > 0, got {getattr(self, name)} (SI)")
-        return self
 
 
 class OrbitInitial(CaseModel):

@@ -134,6 +134,10 @@ def integrate(
     h = settings.step
     if not np.all(np.isfinite(x)):
         failure = f"t = {t:.3f} s: initial state is not finite ({x})"
+    for j, spec in enumerate(specs):  # a failure condition already met at the start
+        if failure is None and spec.action == "failure" and not e_prev[j] > 0.0:
+            failure = f"t = {t:.3f} s: {spec.message or spec.name}"
+            events.append(Event(spec.name, t))
     while failure is None:
         z_all, rec = c.chunk(np.concatenate(([t, h], x)), p, t_max, tol)
         rec = np.asarray(rec)
@@ -154,17 +158,16 @@ def integrate(
                                          p))[:, : rt.size]
             column = np.concatenate((e_prev[:, None], ev), axis=1)
             for k in range(rt.size):
-                hit = None
+                hits = []
                 for j, spec in enumerate(specs):
                     if not armed[j]:
                         if column[j, k + 1] < -spec.arm_margin:
                             armed[j] = True
                         continue
                     if crossed(spec, column[j, k], column[j, k + 1]):
-                        hit = j
-                        break
-                if hit is not None:
-                    stop_here = (k, hit)
+                        hits.append(j)
+                if hits:
+                    stop_here = (k, hits)
                     break
         if stop_here is None and rt.size == 0 and failure is None:
             h_next = float(z_last[1])
@@ -186,12 +189,15 @@ def integrate(
                 events.append(Event("time_limit", t))
                 break
             continue
-        k, j = stop_here
+        k, hits = stop_here
         times.extend(rt[:k].tolist())
         states.extend(rx[:, :k].T.copy())
         segs.extend([len(params) - 1] * k)
         t_a, x_a = (float(rt[k - 1]), rx[:, k - 1]) if k > 0 else (t, x)
-        t_e, x_e = locate(c.single, c.events, j, t_a, x_a, p, float(rt[k]) - t_a)
+        # several events may cross inside one step: the earliest one is handled
+        located = [(*locate(c.single, c.events, j, t_a, x_a, p, float(rt[k]) - t_a), j)
+                   for j in hits]
+        t_e, x_e, j = min(located, key=lambda item: item[0])
         times.append(t_e)
         states.append(x_e)
         segs.append(len(params) - 1)
@@ -213,7 +219,10 @@ def integrate(
             states.append(x_e.copy())
             segs.append(len(params) - 1)
         e_prev = np.asarray(c.events(t, x, p)).ravel()
-        e_prev[j] = 0.0  # the located crossing must not trigger again from its own root
+        if spec.action != "flip":
+            # the located crossing must not trigger again from its own root; after a flip
+            # the event function has jumped away from zero and keeps its true value
+            e_prev[j] = 0.0
         if progress is not None:
             progress(t)
     return Integration(

@@ -194,9 +194,11 @@ class PointMassSystem:
                 message="the spherical state is singular (over a pole or in vertical flight: "
                         "heading undefined); use simulation.formulation = 'cartesian'"))
             exprs.append(point_mass_spherical.singularity_margin(cond))
-        specs.append(EventSpec("zero_speed", -1, "failure",
-                               message="the Earth-relative speed fell to zero"))
-        exprs.append(cond["speed"] - 1e-3)
+            specs.append(EventSpec(
+                "zero_speed", -1, "failure",
+                message="the Earth-relative speed is zero: the spherical state's flight-path "
+                        "angle and heading are undefined; use simulation.formulation = 'cartesian'"))
+            exprs.append(cond["speed"] - 1e-3)
         if self.case.vehicle.aero_out_of_range == "error":
             aero = self.model.aero
             alpha = self.schedule.command(cond, g)
