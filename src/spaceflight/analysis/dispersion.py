@@ -82,14 +82,20 @@ def monte_carlo(
     fns = system.functions
     x0 = initial_state(case, system.model).state_vector(case.simulation.formulation)
     if case.simulation.formulation != "spherical":
-        raise ValueError("monte_carlo disperses the flight-path angle of the spherical state: "
-                         "use simulation.formulation = 'spherical'")
+        raise ValueError(
+            "monte_carlo disperses the flight-path angle of the spherical state: "
+            "use simulation.formulation = 'spherical'"
+        )
     if any(s.action == "flip" for s in fns.event_specs):
         raise ValueError("bank reversals are not supported in batches")
     rng = np.random.default_rng(seed)
     draw = lambda half: rng.uniform(-half, half, runs) if half else np.zeros(runs)  # noqa: E731
-    dfpa, dden, dlift, ddrag = (draw(dispersions.flight_path_angle), draw(dispersions.density),
-                                draw(dispersions.lift), draw(dispersions.drag))
+    dfpa, dden, dlift, ddrag = (
+        draw(dispersions.flight_path_angle),
+        draw(dispersions.density),
+        draw(dispersions.lift),
+        draw(dispersions.drag),
+    )
     for a in (dfpa, dden, dlift, ddrag):
         a[0] = 0.0
     states = np.tile(x0, (runs, 1))
@@ -103,11 +109,16 @@ def monte_carlo(
     compiled = compile_system(fns, settings)
     batch = integrate_batch(fns, states, params, case.events.max_time, settings, compiled, progress)
     col = {n: i for i, n in enumerate(fns.output_names)}
-    table = pd.DataFrame({
-        "dfpa_deg": np.degrees(dfpa), "density_factor": 1.0 + dden,
-        "lift_factor": 1.0 + dlift, "drag_factor": 1.0 + ddrag,
-        "end_event": batch.end_event, "end_time_s": batch.end_time,
-    })
+    table = pd.DataFrame(
+        {
+            "dfpa_deg": np.degrees(dfpa),
+            "density_factor": 1.0 + dden,
+            "lift_factor": 1.0 + dlift,
+            "drag_factor": 1.0 + ddrag,
+            "end_event": batch.end_event,
+            "end_time_s": batch.end_time,
+        }
+    )
     for name in ("altitude_m", "mach", "latitude_deg", "longitude_deg", "velocity_mps"):
         table[name] = batch.end_outputs[:, col[name]]
     for name in ("heat_flux_W_m2", "dynamic_pressure_Pa", "load_factor_g"):

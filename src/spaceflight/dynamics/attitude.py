@@ -202,7 +202,10 @@ def rigid_body_rhs(x: Any, u: Any, p: Any) -> Any:
 
 
 def rotational_kinetic_energy(omega_BI_B: Any, inertia_B: Any) -> Any:
-    """:math:`T = \\tfrac12\\boldsymbol\\omega^T\\mathbf I\\boldsymbol\\omega` [J] (Hughes eq. 3.3.22)."""
+    """Rotational kinetic energy [J] (Hughes eq. 3.3.22).
+
+    .. math:: T = \\tfrac12\\boldsymbol\\omega^T\\mathbf I\\boldsymbol\\omega
+    """
     return 0.5 * ca.dot(omega_BI_B, ca.mtimes(inertia_B, omega_BI_B))
 
 

@@ -29,7 +29,9 @@ LAYOUT = StateLayout(
 )
 
 
-def _local_axes(r_E: Expression) -> tuple[Expression, Expression, Expression, Expression, Expression]:
+def _local_axes(
+    r_E: Expression,
+) -> tuple[Expression, Expression, Expression, Expression, Expression]:
     """Geocentric up, east, north unit vectors (in E), latitude and longitude."""
     radius = ca.norm_2(r_E)
     lat = ca.asin(r_E[2] / radius)
@@ -55,10 +57,15 @@ def conditions(model: PointMassModel, time: Expression, x: Expression, p: Expres
     v_up = ca.dot(v_E, up)
     v_horizontal = ca.norm_2(v_E - v_up * up)
     c.update(
-        time=time, radius=radius, longitude=lon, latitude=lat,
+        time=time,
+        radius=radius,
+        longitude=lon,
+        latitude=lat,
         flight_path_angle=ca.atan2(v_up, v_horizontal),
         heading=ca.atan2(ca.dot(v_E, east), ca.dot(v_E, north)),
-        mass=x[6], r_E=r_E, v_E=v_E,
+        mass=x[6],
+        r_E=r_E,
+        v_E=v_E,
     )
     return c
 
@@ -105,10 +112,9 @@ def derivative(
     right = side / ca.sqrt(ca.dot(side, side) + 1e-300)
     lift_zero_bank = ca.cross(right, v_hat)
     lift_dir = ca.cos(bank_angle) * lift_zero_bank + ca.sin(bank_angle) * right
-    force = (
-        (thrust * ca.cos(angle_of_attack) - aero["drag"]) * v_hat
-        + (aero["lift"] + thrust * ca.sin(angle_of_attack)) * lift_dir
-    )
+    force = (thrust * ca.cos(angle_of_attack) - aero["drag"]) * v_hat + (
+        aero["lift"] + thrust * ca.sin(angle_of_attack)
+    ) * lift_dir
     accel = (
         force / m
         + model.gravity.acceleration(r_E)

@@ -16,8 +16,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Protocol
 
-import casadi as ca
-
 from spaceflight.environment.gravity import GravityField
 from spaceflight.environment.shapes import Spheroid
 
@@ -36,7 +34,9 @@ class Atmosphere(Protocol):
 class AeroModel(Protocol):
     """What the dynamics need of an aerodynamic database (see ``spaceflight.vehicle``)."""
 
-    def expressions(self, mach: Expression, angle_of_attack: Expression) -> dict[str, Expression]: ...
+    def expressions(
+        self, mach: Expression, angle_of_attack: Expression
+    ) -> dict[str, Expression]: ...
 
 
 @dataclass(frozen=True)
@@ -98,7 +98,8 @@ def flight_conditions(
     Returns
     -------
     dict of SX
-        ``altitude`` [m] (geodetic height above the spheroid), ``density`` [kg/m^3] (scaled), ``pressure`` [Pa], ``speed_of_sound``
+        ``altitude`` [m] (geodetic height above the spheroid), ``density`` [kg/m^3]
+        (scaled), ``pressure`` [Pa], ``speed_of_sound``
         [m/s], ``mach`` [-], ``dynamic_pressure`` [Pa] (:math:`\\tfrac12\\rho V^2`),
         ``specific_energy`` [J/kg] (:math:`V^2/2 - \\mu/r`).
     """

@@ -44,8 +44,13 @@ def conditions(model: PointMassModel, time: Expression, x: Expression, p: Expres
     """
     c = flight_conditions(model, x[0], x[2], x[3], p)
     c.update(
-        time=time, radius=x[0], longitude=x[1], latitude=x[2],
-        flight_path_angle=x[4], heading=x[5], mass=x[6],
+        time=time,
+        radius=x[0],
+        longitude=x[1],
+        latitude=x[2],
+        flight_path_angle=x[4],
+        heading=x[5],
+        mass=x[6],
     )
     return c
 
@@ -128,16 +133,21 @@ def derivative(
     lat_dot = v * cg * cc / r
     v_dot = (
         (thrust * ca.cos(angle_of_attack) - aero["drag"]) / m
-        + g_r * sg + g_n * cg * cc
+        + g_r * sg
+        + g_n * cg * cc
         + om**2 * r * cd * (sg * cd - cg * sd * cc)
     )
     gam_dot = (
-        normal * ca.cos(bank_angle) / m + g_r * cg - g_n * sg * cc
-        + v * v / r * cg + 2.0 * om * v * cd * sc
+        normal * ca.cos(bank_angle) / m
+        + g_r * cg
+        - g_n * sg * cc
+        + v * v / r * cg
+        + 2.0 * om * v * cd * sc
         + om**2 * r * cd * (cg * cd + sg * sd * cc)
     ) / v
     chi_dot = (
-        normal * ca.sin(bank_angle) / m - g_n * sc
+        normal * ca.sin(bank_angle) / m
+        - g_n * sc
         + v * v / r * cg * cg * sc * sd / cd
         - 2.0 * om * v * (sg * cc * cd - cg * sd)
         + om**2 * r * sd * cd * sc
@@ -154,4 +164,7 @@ def singularity_margin(cond: dict[str, Expression]) -> Expression:
 
     It crosses zero within about 0.06 deg of a pole or of vertical flight.
     """
-    return ca.fmin(ca.fabs(ca.cos(cond["latitude"])), ca.fabs(ca.cos(cond["flight_path_angle"]))) - 1e-6
+    return (
+        ca.fmin(ca.fabs(ca.cos(cond["latitude"])), ca.fabs(ca.cos(cond["flight_path_angle"])))
+        - 1e-6
+    )

@@ -108,7 +108,9 @@ class BankLaw:
                 f"bank law variable {self.variable!r}: allowed 'time', 'speed', 'specific_energy'"
             )
         if self.end == self.start:
-            raise ValueError(f"bank law: start and end of {self.variable} must differ, both {self.start}")
+            raise ValueError(
+                f"bank law: start and end of {self.variable} must differ, both {self.start}"
+            )
 
     def parameters(self) -> dict[str, float]:
         """Tunable parameters and their nominal values (the reversal sign is separate)."""
@@ -146,7 +148,9 @@ class BankReversal:
             raise ValueError(f"bank reversal deadband must be > 0 rad, got {self.deadband}")
         has_target = self.target_latitude is not None and self.target_longitude is not None
         if (self.heading is None) == (not has_target):
-            raise ValueError("bank reversal: give either a heading or a target latitude and longitude")
+            raise ValueError(
+                "bank reversal: give either a heading or a target latitude and longitude"
+            )
 
     def reference_heading(self, cond: dict[str, Expression]) -> Expression:
         """Reference heading, [rad]: fixed, or the initial great-circle course to the

@@ -41,10 +41,25 @@ class InitialState:
     def state_vector(self, formulation: str) -> np.ndarray:
         """State vector in the layout of ``formulation`` ("spherical" or "cartesian")."""
         if formulation == "spherical":
-            return np.array([self.radius, self.longitude, self.latitude, self.speed,
-                             self.flight_path_angle, self.heading, self.mass])
-        r_E, v_E = spherical_to_earth_fixed(self.radius, self.longitude, self.latitude,
-                                            self.speed, self.flight_path_angle, self.heading)
+            return np.array(
+                [
+                    self.radius,
+                    self.longitude,
+                    self.latitude,
+                    self.speed,
+                    self.flight_path_angle,
+                    self.heading,
+                    self.mass,
+                ]
+            )
+        r_E, v_E = spherical_to_earth_fixed(
+            self.radius,
+            self.longitude,
+            self.latitude,
+            self.speed,
+            self.flight_path_angle,
+            self.heading,
+        )
         return np.concatenate((r_E, v_E, [self.mass]))
 
     def summary(self) -> dict[str, float]:
@@ -61,13 +76,25 @@ class InitialState:
         }
 
 
-def _from_inertial(model: PointMassModel, r_I, v_I, t: float, era0: float, mass: float,
-                   coast: float, dv: float) -> InitialState:
+def _from_inertial(
+    model: PointMassModel, r_I, v_I, t: float, era0: float, mass: float, coast: float, dv: float
+) -> InitialState:
     r_E, v_E = inertial_to_earth_fixed(r_I, v_I, t, era0, model.rotation_rate)
     radius, lon, lat, speed, gamma, heading = earth_fixed_to_spherical(r_E, v_E)
     altitude = float(model.shape.altitude(radius, lat))
-    return InitialState(radius, lon, lat, speed, gamma, heading, mass, altitude,
-                        coast, era0 + model.rotation_rate * t, dv)
+    return InitialState(
+        radius,
+        lon,
+        lat,
+        speed,
+        gamma,
+        heading,
+        mass,
+        altitude,
+        coast,
+        era0 + model.rotation_rate * t,
+        dv,
+    )
 
 
 def _altitude_on_orbit(model: PointMassModel, elements: OrbitalElements, nu: float) -> float:
@@ -76,7 +103,9 @@ def _altitude_on_orbit(model: PointMassModel, elements: OrbitalElements, nu: flo
     return float(model.shape.altitude(radius, float(np.arcsin(r_I[2] / radius))))
 
 
-def _anomaly_at_altitude(model: PointMassModel, elements: OrbitalElements, altitude: float) -> float:
+def _anomaly_at_altitude(
+    model: PointMassModel, elements: OrbitalElements, altitude: float
+) -> float:
     """True anomaly where the orbit passes ``altitude`` on the branch of ``elements``.
 
     The ascending branch is :math:`\\nu \\in (0, \\pi)`, the descending one
@@ -88,14 +117,16 @@ def _anomaly_at_altitude(model: PointMassModel, elements: OrbitalElements, altit
     if f(lo) * f(hi) > 0.0:
         raise ValueError(
             f"initial.start_altitude {altitude / 1e3:.1f} km is not crossed by the elements' orbit "
-            f"(altitudes {f(lo) / 1e3 + altitude / 1e3:.1f} to {f(hi) / 1e3 + altitude / 1e3:.1f} km "
+            f"(altitudes {f(lo) / 1e3 + altitude / 1e3:.1f} to "
+            f"{f(hi) / 1e3 + altitude / 1e3:.1f} km "
             "on this branch)"
         )
     return float(brentq(f, lo, hi, xtol=1e-13))
 
 
-def orbit_initial_state(spec: OrbitInitial, model: PointMassModel, mass: float,
-                        earth_rotation_angle: float) -> InitialState:
+def orbit_initial_state(
+    spec: OrbitInitial, model: PointMassModel, mass: float, earth_rotation_angle: float
+) -> InitialState:
     """Start state from classical elements, optionally after a de-orbit burn.
 
     De-orbit (re-entry study Table 3): an impulsive tangential burn at the elements'
@@ -116,8 +147,14 @@ def orbit_initial_state(spec: OrbitInitial, model: PointMassModel, mass: float,
     6.2-6.3 (vis-viva, Hohmann-type tangential burns); Vallado (2013), sec. 2.2.
     """
     mu = model.gravity.mu
-    elements = OrbitalElements(spec.semi_major_axis, spec.eccentricity, spec.inclination,
-                               spec.raan, spec.argument_of_periapsis, spec.true_anomaly)
+    elements = OrbitalElements(
+        spec.semi_major_axis,
+        spec.eccentricity,
+        spec.inclination,
+        spec.raan,
+        spec.argument_of_periapsis,
+        spec.true_anomaly,
+    )
     r_p = spec.semi_major_axis * (1.0 - spec.eccentricity)
     if spec.deorbit_periapsis_altitude is None:
         if r_p < model.shape.polar_radius and not spec.allow_subsurface_periapsis:
@@ -127,10 +164,13 @@ def orbit_initial_state(spec: OrbitInitial, model: PointMassModel, mass: float,
                 "initial.allow_subsurface_periapsis = true for a suborbital start"
             )
         if spec.start_altitude is not None:
-            elements = replace(elements, true_anomaly=_anomaly_at_altitude(
-                model, elements, spec.start_altitude))
+            elements = replace(
+                elements, true_anomaly=_anomaly_at_altitude(model, elements, spec.start_altitude)
+            )
         cs = elements.to_cartesian(mu)
-        return _from_inertial(model, cs.position, cs.velocity, 0.0, earth_rotation_angle, mass, 0.0, 0.0)
+        return _from_inertial(
+            model, cs.position, cs.velocity, 0.0, earth_rotation_angle, mass, 0.0, 0.0
+        )
     cs = elements.to_cartesian(mu)
     r_I, v_I = cs.position, cs.velocity
     r_a = float(np.linalg.norm(r_I))
@@ -145,14 +185,22 @@ def orbit_initial_state(spec: OrbitInitial, model: PointMassModel, mass: float,
     # The burn point becomes the apoapsis (nu = pi) of the transfer ellipse, so its
     # argument of latitude u = omega + nu is kept: omega_t = u - pi.
     e = (r_a - r_p_new) / (r_a + r_p_new)
-    transfer = OrbitalElements(0.5 * (r_a + r_p_new), e, spec.inclination, spec.raan,
-                               spec.argument_of_periapsis + spec.true_anomaly - np.pi, np.pi)
+    transfer = OrbitalElements(
+        0.5 * (r_a + r_p_new),
+        e,
+        spec.inclination,
+        spec.raan,
+        spec.argument_of_periapsis + spec.true_anomaly - np.pi,
+        np.pi,
+    )
     h_i = spec.interface_altitude
     f = lambda nu: _altitude_on_orbit(model, transfer, nu) - h_i  # noqa: E731
     if f(np.pi) < 0.0:
         raise ValueError(f"initial.interface_altitude {h_i / 1e3:.1f} km lies above the orbit")
     if f(2.0 * np.pi) > 0.0:
-        raise ValueError(f"the de-orbit arc never descends to the interface altitude {h_i / 1e3:.1f} km")
+        raise ValueError(
+            f"the de-orbit arc never descends to the interface altitude {h_i / 1e3:.1f} km"
+        )
     nu_i = brentq(f, np.pi, 2.0 * np.pi, xtol=1e-13)
     n = np.sqrt(mu / transfer.semi_major_axis**3)
     coast = (anomaly.true_to_mean_anomaly(nu_i, e) % (2 * np.pi) - np.pi) / n
@@ -171,12 +219,27 @@ def initial_state(case: PointMassCase, model: PointMassModel) -> InitialState:
         return orbit_initial_state(spec, model, mass, era0)
     assert isinstance(spec, SphericalInitial)
     radius = _radius_at_altitude(model, spec.altitude, spec.latitude)
-    return InitialState(radius, spec.longitude, spec.latitude, spec.speed, spec.flight_path_angle,
-                        spec.heading, mass, spec.altitude, 0.0, era0, 0.0)
+    return InitialState(
+        radius,
+        spec.longitude,
+        spec.latitude,
+        spec.speed,
+        spec.flight_path_angle,
+        spec.heading,
+        mass,
+        spec.altitude,
+        0.0,
+        era0,
+        0.0,
+    )
 
 
 def _radius_at_altitude(model: PointMassModel, altitude: float, latitude: float) -> float:
     """Geocentric radius whose geodetic altitude at geocentric ``latitude`` is ``altitude``."""
     base = model.shape.equatorial_radius
-    return brentq(lambda r: float(model.shape.altitude(r, latitude)) - altitude,
-                  base + altitude - 50e3, base + altitude + 50e3, xtol=1e-6)
+    return brentq(
+        lambda r: float(model.shape.altitude(r, latitude)) - altitude,
+        base + altitude - 50e3,
+        base + altitude + 50e3,
+        xtol=1e-6,
+    )

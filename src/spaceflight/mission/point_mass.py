@@ -14,8 +14,8 @@ from pydantic import Field, model_validator
 from spaceflight.mission.quantity import (
     Angle,
     AngleList,
-    Area,
     AngularRate,
+    Area,
     CaseModel,
     HeatFlux,
     Length,
@@ -118,7 +118,8 @@ class AoaSchedule(CaseModel):
     def _increasing(self) -> AoaSchedule:
         if len(self.mach) != len(self.angle_of_attack) or len(self.mach) < 2:
             raise ValueError(
-                f"mach has {len(self.mach)} values and angle_of_attack {len(self.angle_of_attack)}: "
+                f"mach has {len(self.mach)} values and angle_of_attack "
+                f"{len(self.angle_of_attack)}: "
                 "they must have the same length, at least 2"
             )
         if any(b <= a for a, b in zip(self.mach, self.mach[1:], strict=False)):
@@ -236,7 +237,9 @@ class TargetingSpec(CaseModel):
         for bound in ("lower", "upper"):
             values = getattr(self, bound)
             if values is not None and len(values) != len(self.free):
-                raise ValueError(f"{bound} has {len(values)} values for {len(self.free)} free parameters")
+                raise ValueError(
+                    f"{bound} has {len(values)} values for {len(self.free)} free parameters"
+                )
         return self
 
 

@@ -23,11 +23,11 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from spaceflight.mission.initial_state import initial_state
 from spaceflight.mission.point_mass import PointMassCase
 from spaceflight.simulate.integrators import IntegratorSettings, step_function
 from spaceflight.simulate.point_mass import run_point_mass_case
 from spaceflight.simulate.point_mass_build import OUTPUT_NAMES, build_system
-from spaceflight.mission.initial_state import initial_state
 from spaceflight.simulate.result import Result
 
 #: default bounds of the free parameters, SI (rad or -); ``aoa_node`` is any table node
@@ -39,8 +39,13 @@ DEFAULT_BOUNDS: dict[str, tuple[float, float]] = {
     "aoa_node": (0.0, math.radians(45.0)),
 }
 #: scale of each parameter in the objective (one "unit" of change)
-_SCALE = {"bank_start": math.radians(10.0), "bank_end": math.radians(10.0),
-          "aoa_offset": math.radians(2.0), "aoa_scale": 0.05, "aoa_node": math.radians(5.0)}
+_SCALE = {
+    "bank_start": math.radians(10.0),
+    "bank_end": math.radians(10.0),
+    "aoa_offset": math.radians(2.0),
+    "aoa_scale": 0.05,
+    "aoa_node": math.radians(5.0),
+}
 
 
 def _kind(name: str) -> str:
@@ -50,15 +55,24 @@ def _kind(name: str) -> str:
 def case_key(name: str) -> tuple[tuple[str, ...], int | None, str]:
     """Where a free parameter lives in the case file: key path, list index, unit."""
     if name.startswith("aoa_node_"):
-        return ("guidance", "angle_of_attack", "angle_of_attack"), int(name.rsplit("_", 1)[1]), "deg"
+        return (
+            ("guidance", "angle_of_attack", "angle_of_attack"),
+            int(name.rsplit("_", 1)[1]),
+            "deg",
+        )
     return {
         "bank_start": (("guidance", "bank", "start_value"), None, "deg"),
         "bank_end": (("guidance", "bank", "end_value"), None, "deg"),
         "aoa_offset": (("guidance", "angle_of_attack", "offset"), None, "deg"),
         "aoa_scale": (("guidance", "angle_of_attack", "scale"), None, ""),
     }[name]
-_CONSTRAINT_COLUMNS = {"heat_flux": "heat_flux_W_m2", "dynamic_pressure": "dynamic_pressure_Pa",
-                       "load_factor": "load_factor_g"}
+
+
+_CONSTRAINT_COLUMNS = {
+    "heat_flux": "heat_flux_W_m2",
+    "dynamic_pressure": "dynamic_pressure_Pa",
+    "load_factor": "load_factor_g",
+}
 
 
 @dataclass(frozen=True)
@@ -196,13 +210,19 @@ def target_case(
     names = system.parameter_names
     unknown = [n for n in free if n not in names]
     if unknown:
-        raise ValueError(f"targeting.free names {unknown}; this case's parameters are {list(names)}")
+        raise ValueError(
+            f"targeting.free names {unknown}; this case's parameters are {list(names)}"
+        )
     index = [names.index(n) for n in free]
     p0 = p_nominal[index]
-    lower = [(spec.lower[i] if spec and spec.lower else DEFAULT_BOUNDS[_kind(n)][0])
-             for i, n in enumerate(free)]
-    upper = [(spec.upper[i] if spec and spec.upper else DEFAULT_BOUNDS[_kind(n)][1])
-             for i, n in enumerate(free)]
+    lower = [
+        (spec.lower[i] if spec and spec.lower else DEFAULT_BOUNDS[_kind(n)][0])
+        for i, n in enumerate(free)
+    ]
+    upper = [
+        (spec.upper[i] if spec and spec.upper else DEFAULT_BOUNDS[_kind(n)][1])
+        for i, n in enumerate(free)
+    ]
     scale = np.array([_SCALE[_kind(n)] for n in free])
 
     n_steps = max(50, int(math.ceil(t_f0 / node_step)))
@@ -216,12 +236,14 @@ def target_case(
     _, records = chunk(ca.vertcat(0.0, t_f / n_steps, ca.DM(x0)), p_sym, t_f, ca.DM([1.0, 1.0]))
     nx = x0.size
     t_nodes = records[0, :]
-    x_nodes = records[1:1 + nx, :]
+    x_nodes = records[1 : 1 + nx, :]
     y_nodes = fns.outputs.map(n_steps)(t_nodes, x_nodes, ca.repmat(p_sym, 1, n_steps))
     y_final = y_nodes[:, -1]
     col = {n: i for i, n in enumerate(OUTPUT_NAMES)}
-    g = [(y_final[col["altitude_m"]] - case.events.target_altitude) / 1000.0,
-         y_final[col["mach"]] - case.events.target_mach]
+    g = [
+        (y_final[col["altitude_m"]] - case.events.target_altitude) / 1000.0,
+        y_final[col["mach"]] - case.events.target_mach,
+    ]
     lbg, ubg = [0.0, 0.0], [0.0, 0.0]
     for name, column in _CONSTRAINT_COLUMNS.items():
         limit = getattr(case.constraints, name)
@@ -232,15 +254,29 @@ def target_case(
         ubg += [1.0 - constraint_margin] * n_steps
     objective = ca.sumsqr((w[:-1] - ca.DM(p0)) / ca.DM(scale))
     nlp = {"x": w, "f": objective, "g": ca.vertcat(*g)}
-    solver = ca.nlpsol("targeting", "ipopt", nlp, {
-        "ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
-        "ipopt.max_iter": max_iter, "ipopt.tol": 1e-8, "ipopt.acceptable_tol": 1e-5,
-        "ipopt.acceptable_iter": 5,
-        "ipopt.hessian_approximation": "limited-memory",
-    })
+    solver = ca.nlpsol(
+        "targeting",
+        "ipopt",
+        nlp,
+        {
+            "ipopt.print_level": 0,
+            "print_time": False,
+            "ipopt.sb": "yes",
+            "ipopt.max_iter": max_iter,
+            "ipopt.tol": 1e-8,
+            "ipopt.acceptable_tol": 1e-5,
+            "ipopt.acceptable_iter": 5,
+            "ipopt.hessian_approximation": "limited-memory",
+        },
+    )
     started = time.perf_counter()
-    sol = solver(x0=np.concatenate((p0, [t_f0])), lbx=lower + [0.5 * t_f0], ubx=upper + [3.0 * t_f0],
-                 lbg=lbg, ubg=ubg)
+    sol = solver(
+        x0=np.concatenate((p0, [t_f0])),
+        lbx=lower + [0.5 * t_f0],
+        ubx=upper + [3.0 * t_f0],
+        lbg=lbg,
+        ubg=ubg,
+    )
     solve_time = time.perf_counter() - started
     stats = solver.stats()
     w_opt = np.asarray(sol["x"]).ravel()
@@ -250,19 +286,28 @@ def target_case(
     targeted = _with_parameters(case, values)
     result = run_point_mass_case(targeted)
     final = result.trajectory.iloc[-1]
-    miss = {"altitude_m": float(final["altitude_m"] - case.events.target_altitude),
-            "mach": float(final["mach"] - case.events.target_mach)}
+    miss = {
+        "altitude_m": float(final["altitude_m"] - case.events.target_altitude),
+        "mach": float(final["mach"] - case.events.target_mach),
+    }
     margins = {c["name"]: c["limit"] - c["max"] for c in result.summary["constraints"]}
     hit = any(e["name"] == "target_reached" for e in result.summary["events"])
-    converged = bool(stats["success"]) and hit and abs(miss["mach"]) < 5e-3 and all(
-        m >= 0 for m in margins.values())
+    converged = (
+        bool(stats["success"])
+        and hit
+        and abs(miss["mach"]) < 5e-3
+        and all(m >= 0 for m in margins.values())
+    )
     return TargetingResult(
         converged=converged,
         parameters=values,
         miss=miss,
         margins=margins,
-        nlp_miss={"altitude_m": float(g_opt[0] * 1000.0), "mach": float(g_opt[1]),
-                  "final_time_s": float(w_opt[-1])},
+        nlp_miss={
+            "altitude_m": float(g_opt[0] * 1000.0),
+            "mach": float(g_opt[1]),
+            "final_time_s": float(w_opt[-1]),
+        },
         result=result,
         targeted_raw=None if raw is None else _raw_with_parameters(raw, values),
         iterations=int(stats.get("iter_count", 0)),

@@ -7,7 +7,8 @@
   hash of its source); otherwise CasADi's virtual machine runs it. The quaternion is
   renormalised once per output interval (a projection; its drift between
   normalisations is O(h^4) and is reported by the tests).
-* :func:`cvodes_propagate`: SUNDIALS CVODES (Adams by default, or BDF; variable order and step) through
+* :func:`cvodes_propagate`: SUNDIALS CVODES (Adams by default, or BDF; variable order and
+  step) through
   ``casadi.integrator`` with an output grid, for tight-tolerance reference runs.
 
 Both take the same ``f(t, x, u, p)`` Function, so simulator, sweeps (``Function.map``)
@@ -23,15 +24,11 @@ References
 from __future__ import annotations
 
 import functools
-import hashlib
-import os
-import shutil
-import subprocess
-import tempfile
-from pathlib import Path
 
 import casadi as ca
 import numpy as np
+
+from spaceflight.simulate.codegen import compile_function as _compile
 
 __all__ = ["compile_function", "cvodes_propagate", "rk4_propagator", "rk4_step_function"]
 
@@ -67,54 +64,12 @@ def _normalise_quaternion(nx: int, quaternion_slice: slice | None) -> ca.Functio
 
 
 def compile_function(function: ca.Function) -> ca.Function:
-    """Code-generate and compile ``function`` with the system C compiler, cached on disk.
+    """Compile ``function`` (``-O3``) through :func:`spaceflight.simulate.codegen.compile_function`.
 
     Returns the compiled ``casadi.external`` Function, or ``function`` unchanged when no
     compiler is available or compilation fails (CasADi's virtual machine then runs it).
-    The cache directory is ``$SPACEFLIGHT_CACHE`` or ``~/.cache/spaceflight``.
     """
-    compiler = shutil.which(os.environ.get("CC", "gcc")) or shutil.which("cc")
-    if compiler is None or os.environ.get("SPACEFLIGHT_NO_COMPILE"):
-        return function
-    cache = Path(os.environ.get("SPACEFLIGHT_CACHE", Path.home() / ".cache" / "spaceflight"))
-    try:
-        cache.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryDirectory() as tmp:
-            name = function.name()
-            c_file = f"{name}.c"
-            gen = ca.CodeGenerator(c_file, {"with_header": False})
-            gen.add(function)
-            cwd = os.getcwd()
-            os.chdir(tmp)
-            try:
-                gen.generate()
-            finally:
-                os.chdir(cwd)
-            source = (Path(tmp) / c_file).read_text()
-            digest = hashlib.sha256(source.encode()).hexdigest()[:16]
-            library = cache / f"{name}_{digest}.so"
-            if not library.exists():
-                partial = cache / f"{name}_{digest}.{os.getpid()}.tmp.so"
-                subprocess.run(
-                    [
-                        compiler,
-                        "-O3",
-                        "-march=native",
-                        "-fPIC",
-                        "-shared",
-                        str(Path(tmp) / c_file),
-                        "-o",
-                        str(partial),
-                        "-lm",
-                    ],
-                    check=True,
-                    capture_output=True,
-                    timeout=600,
-                )
-                os.replace(partial, library)
-        return ca.external(name, str(library))
-    except (OSError, subprocess.SubprocessError, RuntimeError):
-        return function
+    return _compile(function, flags=("-O3",))[0]
 
 
 @functools.lru_cache(maxsize=32)

@@ -98,7 +98,7 @@ def integrate_batch(
         z_all, rec = chunk(z[:, run], p_rep, np.full((1, n * _CHUNK), float(t_max)), tol)
         rec = np.asarray(rec)
         z_next = np.asarray(z_all).reshape(nx + 2, n, _CHUNK)[:, :, -1]
-        t_rec, x_rec = rec[0], rec[1:1 + nx]
+        t_rec, x_rec = rec[0], rec[1 : 1 + nx]
         acc = ((rec[-2] > 0.5) & (rec[-1] > 0.0)).reshape(n, _CHUNK)
         ev = np.asarray(events_all(t_rec, x_rec, p_rep)).reshape(-1, n, _CHUNK)
         out = np.asarray(outputs_all(t_rec, x_rec, p_rep)).reshape(-1, n, _CHUNK)
@@ -155,8 +155,15 @@ def _maps(c: Compiled, n: int, threads: int):
     return (c.chunk.map(n, mode, *extra), c.events.map(n * _CHUNK), c.outputs.map(n * _CHUNK))
 
 
-def _locate_many(c: Compiled, which: np.ndarray, t_a: np.ndarray, x_a: np.ndarray,
-                 p: np.ndarray, h_max: np.ndarray, iterations: int = 48):
+def _locate_many(
+    c: Compiled,
+    which: np.ndarray,
+    t_a: np.ndarray,
+    x_a: np.ndarray,
+    p: np.ndarray,
+    h_max: np.ndarray,
+    iterations: int = 48,
+):
     """Event roots of many runs at once by bisection on the integrator's own step.
 
     Run n's event function ``which[n]`` changes sign over ``[0, h_max[n]]`` from the

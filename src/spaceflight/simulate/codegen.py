@@ -34,8 +34,13 @@ def compiler() -> str | None:
     return None
 
 
-def compile_function(fn: ca.Function, enabled: bool = True) -> tuple[ca.Function, str]:
+def compile_function(
+    fn: ca.Function, enabled: bool = True, flags: tuple[str, ...] = ("-O1",)
+) -> tuple[ca.Function, str]:
     """Return a compiled equivalent of ``fn`` and how it is evaluated.
+
+    ``flags`` are the compiler's optimisation flags (``-O1`` compiles large models
+    quickly; long propagations of small models gain from ``-O3``).
 
     Returns
     -------
@@ -45,12 +50,16 @@ def compile_function(fn: ca.Function, enabled: bool = True) -> tuple[ca.Function
         ``"c"`` (compiled), ``"vm"`` (no compiler, disabled, or build failed: the reason
         follows after a colon).
     """
-    if not enabled or os.environ.get("SPACEFLIGHT_NO_CODEGEN"):
+    if (
+        not enabled
+        or os.environ.get("SPACEFLIGHT_NO_CODEGEN")
+        or os.environ.get("SPACEFLIGHT_NO_COMPILE")
+    ):
         return fn, "vm: code generation disabled"
     cc = compiler()
     if cc is None:
         return fn, "vm: no C compiler found"
-    digest = hashlib.sha256(fn.serialize().encode()).hexdigest()[:20]
+    digest = hashlib.sha256((fn.serialize() + " ".join(flags)).encode()).hexdigest()[:20]
     name = f"sf_{fn.name()}_{digest}"
     library = cache_dir() / f"{name}.so"
     try:
@@ -61,9 +70,25 @@ def compile_function(fn: ca.Function, enabled: bool = True) -> tuple[ca.Function
                 gen.add(fn)
                 gen.generate(tmp + os.sep)
                 built = Path(tmp) / f"{name}.so"
-                subprocess.run([cc, "-O1", "-fPIC", "-shared", str(Path(tmp) / f"{name}.c"),
-                                "-o", str(built), "-lm"], check=True, capture_output=True, timeout=300)
-                shutil.move(str(built), library)  # atomic within one filesystem
+                subprocess.run(
+                    [
+                        cc,
+                        *flags,
+                        "-fPIC",
+                        "-shared",
+                        str(Path(tmp) / f"{name}.c"),
+                        "-o",
+                        str(built),
+                        "-lm",
+                    ],
+                    check=True,
+                    capture_output=True,
+                    timeout=600,
+                )
+                # copy next to the cache entry, then rename: atomic for concurrent processes
+                partial = library.with_suffix(f".{os.getpid()}.tmp")
+                shutil.copyfile(built, partial)
+                os.replace(partial, library)
         return ca.external(fn.name(), str(library)), "c"
     except (OSError, subprocess.SubprocessError, RuntimeError) as exc:
         return fn, f"vm: compilation failed ({type(exc).__name__})"

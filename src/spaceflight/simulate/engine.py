@@ -82,7 +82,9 @@ class Compiled:
 _CHUNK = 64
 
 
-def compile_system(system: OdeSystem, settings: IntegratorSettings, codegen: bool = True) -> Compiled:
+def compile_system(
+    system: OdeSystem, settings: IntegratorSettings, codegen: bool = True
+) -> Compiled:
     """Build (and, where a C compiler exists, compile) the Functions of ``system``.
 
     The chunk of ``_CHUNK`` steps chains the compiled step with ``mapaccum``.
@@ -149,13 +151,19 @@ def integrate(
         if bad.any():
             k_bad = int(np.argmax(bad))
             rt, rx = rt[:k_bad], rx[:, :k_bad]
-            failure = (f"t = {rt[-1] if rt.size else t:.3f} s: the state became NaN/inf "
-                       "(non-finite right-hand side)")
+            failure = (
+                f"t = {rt[-1] if rt.size else t:.3f} s: the state became NaN/inf "
+                "(non-finite right-hand side)"
+            )
         stop_here = None
         if rt.size:
-            ev = np.asarray(c.events_map(np.pad(rt, (0, _CHUNK - rt.size), mode="edge"),
-                                         np.pad(rx, ((0, 0), (0, _CHUNK - rt.size)), mode="edge"),
-                                         p))[:, : rt.size]
+            ev = np.asarray(
+                c.events_map(
+                    np.pad(rt, (0, _CHUNK - rt.size), mode="edge"),
+                    np.pad(rx, ((0, 0), (0, _CHUNK - rt.size)), mode="edge"),
+                    p,
+                )
+            )[:, : rt.size]
             column = np.concatenate((e_prev[:, None], ev), axis=1)
             for k in range(rt.size):
                 hits = []
@@ -172,8 +180,10 @@ def integrate(
         if stop_here is None and rt.size == 0 and failure is None:
             h_next = float(z_last[1])
             if not np.isfinite(h_next) or h_next < 1e-10:
-                failure = (f"t = {t:.3f} s: the step size collapsed to {h_next:.3g} s "
-                           "(non-finite or stiff right-hand side)")
+                failure = (
+                    f"t = {t:.3f} s: the step size collapsed to {h_next:.3g} s "
+                    "(non-finite or stiff right-hand side)"
+                )
                 break
         if stop_here is None:
             times.extend(rt.tolist())
@@ -195,8 +205,9 @@ def integrate(
         segs.extend([len(params) - 1] * k)
         t_a, x_a = (float(rt[k - 1]), rx[:, k - 1]) if k > 0 else (t, x)
         # several events may cross inside one step: the earliest one is handled
-        located = [(*locate(c.single, c.events, j, t_a, x_a, p, float(rt[k]) - t_a), j)
-                   for j in hits]
+        located = [
+            (*locate(c.single, c.events, j, t_a, x_a, p, float(rt[k]) - t_a), j) for j in hits
+        ]
         t_e, x_e, j = min(located, key=lambda item: item[0])
         times.append(t_e)
         states.append(x_e)
@@ -226,8 +237,13 @@ def integrate(
         if progress is not None:
             progress(t)
     return Integration(
-        times=np.asarray(times), states=np.asarray(states), segment=np.asarray(segs),
-        parameters=params, events=events, failure=failure, steps_rejected=rejected,
+        times=np.asarray(times),
+        states=np.asarray(states),
+        segment=np.asarray(segs),
+        parameters=params,
+        events=events,
+        failure=failure,
+        steps_rejected=rejected,
     )
 
 

@@ -128,8 +128,13 @@ def step_function(f: ca.Function, settings: IntegratorSettings) -> ca.Function:
         x_new = ca.if_else(accepted, x5, x)
         z_next = ca.vertcat(t_new, h_next, x_new)
         record = ca.vertcat(t_new, x_new, accepted, h)
-    return ca.Function("step", [z, p, t_end, tol], [z_next, record],
-                       ["z", "p", "t_end", "tol"], ["z_next", "record"])
+    return ca.Function(
+        "step",
+        [z, p, t_end, tol],
+        [z_next, record],
+        ["z", "p", "t_end", "tol"],
+        ["z_next", "record"],
+    )
 
 
 def single_step_function(f: ca.Function) -> ca.Function:

@@ -25,8 +25,9 @@ _CONSTRAINTS = {
 def settings_of(case: PointMassCase) -> IntegratorSettings:
     """Integrator settings declared by the case."""
     s = case.simulation
-    return IntegratorSettings(method=s.integrator, rtol=s.rtol, atol=s.atol,
-                              step=s.step, max_step=s.max_step)
+    return IntegratorSettings(
+        method=s.integrator, rtol=s.rtol, atol=s.atol, step=s.step, max_step=s.max_step
+    )
 
 
 def constraint_reports(case: PointMassCase, trajectory: pd.DataFrame) -> list[ConstraintReport]:
@@ -37,8 +38,14 @@ def constraint_reports(case: PointMassCase, trajectory: pd.DataFrame) -> list[Co
         if limit is None or trajectory.empty:
             continue
         k = int(trajectory[column].to_numpy().argmax())
-        reports.append(ConstraintReport(name, float(limit), float(trajectory[column].iloc[k]),
-                                        float(trajectory["time_s"].iloc[k])))
+        reports.append(
+            ConstraintReport(
+                name,
+                float(limit),
+                float(trajectory[column].iloc[k]),
+                float(trajectory["time_s"].iloc[k]),
+            )
+        )
     return reports
 
 
@@ -74,9 +81,11 @@ def run_point_mass_case(
     x0 = start.state_vector(case.simulation.formulation)
     run, trajectory = simulate_system(system, x0, progress=progress)
     aero = system.model.aero
-    report = aero.check_range(trajectory["mach"].to_numpy(),
-                              np.radians(trajectory["angle_of_attack_deg"].to_numpy()),
-                              time=trajectory["time_s"].to_numpy())
+    report = aero.check_range(
+        trajectory["mach"].to_numpy(),
+        np.radians(trajectory["angle_of_attack_deg"].to_numpy()),
+        time=trajectory["time_s"].to_numpy(),
+    )
     final = trajectory.iloc[-1]
     extra = {
         "initial_state": start.summary(),
@@ -87,14 +96,17 @@ def run_point_mass_case(
             "final_mach": float(final["mach"]),
         },
         "downrange_km": _downrange_km(trajectory),
-        "integration": {"accepted_steps": int(len(run.times) - 1),
-                        "rejected_steps": run.steps_rejected,
-                        "method": case.simulation.integrator,
-                        "formulation": case.simulation.formulation},
+        "integration": {
+            "accepted_steps": int(len(run.times) - 1),
+            "rejected_steps": run.steps_rejected,
+            "method": case.simulation.integrator,
+            "formulation": case.simulation.formulation,
+        },
         "warnings": report.warnings,
     }
-    summary = make_summary(case.name, trajectory, run.events, constraint_reports(case, trajectory),
-                           extra, run.failure)
+    summary = make_summary(
+        case.name, trajectory, run.events, constraint_reports(case, trajectory), extra, run.failure
+    )
     return Result(case.name, "point-mass", trajectory, summary, run.failure)
 
 

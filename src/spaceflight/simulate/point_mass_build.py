@@ -28,10 +28,26 @@ G0 = 9.80665  # standard gravity, [m/s^2] (CGPM 1901)
 
 
 OUTPUT_NAMES: tuple[str, ...] = (
-    "time_s", "altitude_m", "latitude_deg", "longitude_deg", "velocity_mps", "mach",
-    "flight_path_angle_deg", "heading_deg", "angle_of_attack_deg", "bank_angle_deg",
-    "lift_N", "drag_N", "dynamic_pressure_Pa", "heat_flux_W_m2", "load_factor_g", "mass_kg",
-    "density_kg_m3", "specific_energy_J_kg", "lift_coefficient", "drag_coefficient",
+    "time_s",
+    "altitude_m",
+    "latitude_deg",
+    "longitude_deg",
+    "velocity_mps",
+    "mach",
+    "flight_path_angle_deg",
+    "heading_deg",
+    "angle_of_attack_deg",
+    "bank_angle_deg",
+    "lift_N",
+    "drag_N",
+    "dynamic_pressure_Pa",
+    "heat_flux_W_m2",
+    "load_factor_g",
+    "mass_kg",
+    "density_kg_m3",
+    "specific_energy_J_kg",
+    "lift_coefficient",
+    "drag_coefficient",
     "radius_m",
 )
 
@@ -51,8 +67,9 @@ def _environment(case: PointMassCase) -> tuple[shapes.Spheroid, gravity_models.G
         field = gravity_models.GravityField(field.mu, field.equatorial_radius, field.j2)
     elif env.gravity == "j2-j4":
         # EGM96/WGS-84 unnormalised J3, J4 (NIMA TR8350.2, 3rd ed., 2000, Table 5.3)
-        field = gravity_models.GravityField(field.mu, field.equatorial_radius, field.j2,
-                                            -2.5327e-6, -1.6196e-6)
+        field = gravity_models.GravityField(
+            field.mu, field.equatorial_radius, field.j2, -2.5327e-6, -1.6196e-6
+        )
     return shape, field
 
 
@@ -75,7 +92,8 @@ def _heat_flux(case: PointMassCase):
     spec = case.vehicle.heating
     if spec.law == "power":
         return lambda rho, v: heating.power_law_heat_flux(
-            rho, v, spec.coefficient, spec.density_exponent, spec.velocity_exponent)
+            rho, v, spec.coefficient, spec.density_exponent, spec.velocity_exponent
+        )
     if spec.nose_radius is None:
         raise ValueError("vehicle.heating.nose_radius is required for law = 'sutton-graves'")
     return lambda rho, v: heating.sutton_graves_heat_flux(rho, v, spec.nose_radius)
@@ -90,7 +108,9 @@ def build_model(case: PointMassCase) -> PointMassModel:
         shape=shape,
         rotation_rate=case.environment.rotation_rate,
         atmosphere=_atmosphere(case),
-        aero=hermes_aero_table(interpolation=v.aero_interpolation, out_of_range=v.aero_out_of_range),
+        aero=hermes_aero_table(
+            interpolation=v.aero_interpolation, out_of_range=v.aero_out_of_range
+        ),
         reference_area=v.reference_area,
         heat_flux=_heat_flux(case),
     )
@@ -150,11 +170,26 @@ class PointMassSystem:
         aero_force = ca.sqrt(forces["lift"] ** 2 + forces["drag"] ** 2) + forces["thrust"]
         lon = ca.atan2(ca.sin(cond["longitude"]), ca.cos(cond["longitude"]))
         outputs = ca.vertcat(
-            t, cond["altitude"], cond["latitude"] * rad, lon * rad, cond["speed"], cond["mach"],
-            cond["flight_path_angle"] * rad, ca.atan2(ca.sin(cond["heading"]), ca.cos(cond["heading"])) * rad, alpha * rad, bank * rad,
-            forces["lift"], forces["drag"], cond["dynamic_pressure"], heat,
-            aero_force / (cond["mass"] * G0), cond["mass"], cond["density"],
-            cond["specific_energy"], forces["lift_coefficient"], forces["drag_coefficient"],
+            t,
+            cond["altitude"],
+            cond["latitude"] * rad,
+            lon * rad,
+            cond["speed"],
+            cond["mach"],
+            cond["flight_path_angle"] * rad,
+            ca.atan2(ca.sin(cond["heading"]), ca.cos(cond["heading"])) * rad,
+            alpha * rad,
+            bank * rad,
+            forces["lift"],
+            forces["drag"],
+            cond["dynamic_pressure"],
+            heat,
+            aero_force / (cond["mass"] * G0),
+            cond["mass"],
+            cond["density"],
+            cond["specific_energy"],
+            forces["lift_coefficient"],
+            forces["drag_coefficient"],
             cond["radius"],
         )
         specs, exprs = self._events(cond, g)
@@ -185,28 +220,48 @@ class PointMassSystem:
             specs.append(EventSpec("skip_out", +1, action, arm_margin=1000.0))
             exprs.append(cond["altitude"] - interface)
         if self.reversal is not None:
-            specs.append(EventSpec("bank_reversal", -1, "flip",
-                                   flip_index=self.parameter_names.index("bank_sign")))
+            specs.append(
+                EventSpec(
+                    "bank_reversal", -1, "flip", flip_index=self.parameter_names.index("bank_sign")
+                )
+            )
             exprs.append(self.reversal.event(cond, g))
         if self.case.simulation.formulation == "spherical":
-            specs.append(EventSpec(
-                "singular_state", -1, "failure",
-                message="the spherical state is singular (over a pole or in vertical flight: "
-                        "heading undefined); use simulation.formulation = 'cartesian'"))
+            specs.append(
+                EventSpec(
+                    "singular_state",
+                    -1,
+                    "failure",
+                    message="the spherical state is singular (over a pole or in vertical flight: "
+                    "heading undefined); use simulation.formulation = 'cartesian'",
+                )
+            )
             exprs.append(point_mass_spherical.singularity_margin(cond))
-            specs.append(EventSpec(
-                "zero_speed", -1, "failure",
-                message="the Earth-relative speed is zero: the spherical state's flight-path "
-                        "angle and heading are undefined; use simulation.formulation = 'cartesian'"))
+            specs.append(
+                EventSpec(
+                    "zero_speed",
+                    -1,
+                    "failure",
+                    message="the Earth-relative speed is zero: the spherical state's flight-path "
+                    "angle and heading are undefined; use simulation.formulation = 'cartesian'",
+                )
+            )
             exprs.append(cond["speed"] - 1e-3)
         if self.case.vehicle.aero_out_of_range == "error":
             aero = self.model.aero
             alpha = self.schedule.command(cond, g)
-            for name, e in zip(aero.limit_names(), aero.limit_expressions(cond["mach"], alpha),
-                               strict=True):
-                specs.append(EventSpec(
-                    "aero_table_limit", -1, "failure",
-                    message=f"aerodynamic table extrapolation beyond its declared limit ({name})"))
+            for name, e in zip(
+                aero.limit_names(), aero.limit_expressions(cond["mach"], alpha), strict=True
+            ):
+                specs.append(
+                    EventSpec(
+                        "aero_table_limit",
+                        -1,
+                        "failure",
+                        message="aerodynamic table extrapolation beyond its declared limit "
+                        f"({name})",
+                    )
+                )
                 exprs.append(e)
         return specs, exprs
 
@@ -224,6 +279,10 @@ def build_system(case: PointMassCase) -> PointMassSystem:
     bank = BankLaw(b.start_value, end_value, b.variable, start, end)
     reversal = None
     if b.reversal_deadband is not None:
-        reversal = BankReversal(b.reversal_deadband, b.reversal_heading,
-                                b.reversal_target_latitude, b.reversal_target_longitude)
+        reversal = BankReversal(
+            b.reversal_deadband,
+            b.reversal_heading,
+            b.reversal_target_latitude,
+            b.reversal_target_longitude,
+        )
     return PointMassSystem(case, build_model(case), schedule, bank, reversal)
