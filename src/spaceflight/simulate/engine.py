@@ -9,7 +9,7 @@ import casadi as ca
 import numpy as np
 
 from spaceflight.simulate.codegen import compile_function
-from spaceflight.simulate.events import EventSpec, crossed, locate
+from spaceflight.simulate.events import EventSpec, locate
 from spaceflight.simulate.integrators import (
     IntegratorSettings,
     chunk_function,
@@ -104,6 +104,38 @@ def compile_system(
     )
 
 
+def _first_crossing(
+    specs: tuple[EventSpec, ...], column: np.ndarray, armed: list[bool]
+) -> tuple[int, list[int]] | None:
+    """First step with an event crossing, vectorised over the chunk.
+
+    ``column[:, 0]`` holds the event values before the chunk, ``column[:, k + 1]`` those
+    after step k. Events with an ``arm_margin`` count only after the step at which they
+    are armed; ``armed`` is updated in place up to the returned step.
+    """
+    before, after = column[:, :-1], column[:, 1:]
+    direction = np.array([s.direction for s in specs])[:, None]
+    with np.errstate(invalid="ignore"):
+        down = (before > 0.0) & (after <= 0.0) & (direction <= 0)
+        up = (before < 0.0) & (after >= 0.0) & (direction >= 0)
+    cross = down | up
+    n = after.shape[1]
+    arm_step = np.full(len(specs), -1)
+    for j, spec in enumerate(specs):
+        if not armed[j]:
+            below = np.flatnonzero(after[j] < -spec.arm_margin)
+            arm_step[j] = below[0] if below.size else n
+            cross[j, : arm_step[j] + 1] = False
+    steps = np.flatnonzero(cross.any(axis=0))
+    last = steps[0] if steps.size else n - 1
+    for j in range(len(specs)):
+        if not armed[j] and arm_step[j] <= last:
+            armed[j] = True
+    if not steps.size:
+        return None
+    return int(steps[0]), [int(j) for j in np.flatnonzero(cross[:, steps[0]])]
+
+
 def integrate(
     system: OdeSystem,
     x0: np.ndarray,
@@ -165,18 +197,7 @@ def integrate(
                 )
             )[:, : rt.size]
             column = np.concatenate((e_prev[:, None], ev), axis=1)
-            for k in range(rt.size):
-                hits = []
-                for j, spec in enumerate(specs):
-                    if not armed[j]:
-                        if column[j, k + 1] < -spec.arm_margin:
-                            armed[j] = True
-                        continue
-                    if crossed(spec, column[j, k], column[j, k + 1]):
-                        hits.append(j)
-                if hits:
-                    stop_here = (k, hits)
-                    break
+            stop_here = _first_crossing(specs, column, armed)
         if stop_here is None and rt.size == 0 and failure is None:
             h_next = float(z_last[1])
             if not np.isfinite(h_next) or h_next < 1e-10:

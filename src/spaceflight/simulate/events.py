@@ -44,15 +44,6 @@ class EventSpec:
     message: str = ""
 
 
-def crossed(spec: EventSpec, before: float, after: float) -> bool:
-    """True when the event function's change from ``before`` to ``after`` triggers."""
-    if not (np.isfinite(before) and np.isfinite(after)):
-        return False
-    if spec.direction <= 0 and before > 0.0 >= after:
-        return True
-    return spec.direction >= 0 and before < 0.0 <= after
-
-
 def locate(
     single_step: ca.Function,
     events: ca.Function,

@@ -88,7 +88,7 @@ def step_function(f: ca.Function, settings: IntegratorSettings) -> ca.Function:
     dopri5: 5th-order solution propagated (local extrapolation), error estimated from
     the embedded 4th-order solution with the mixed norm of Hairer et al. (1993),
     eq. II.4.11, and the step adapted by
-    :math:`h_{new} = h\\min(5, \\max(0.2, 0.9\\,err^{-1/5}))`, bounded by ``max_step``.
+    :math:`h_{new} = h\\min(2, \\max(0.2, 0.9\\,err^{-1/5}))`, bounded by ``max_step``.
     rk4: the classical fourth-order Runge-Kutta method with the fixed step ``h``.
 
     References
@@ -121,7 +121,7 @@ def step_function(f: ca.Function, settings: IntegratorSettings) -> ca.Function:
         scale = tol[1] + tol[0] * ca.fmax(ca.fabs(x), ca.fabs(x5))
         err = ca.sqrt(ca.sumsqr((x5 - x4) / scale) / nx)
         accepted = err <= 1.0
-        factor = ca.fmin(5.0, ca.fmax(0.2, 0.9 * (err + 1e-16) ** (-0.2)))
+        factor = ca.fmin(2.0, ca.fmax(0.2, 0.9 * (err + 1e-16) ** (-0.2)))
         # after a step shortened to hit t_end, h_try is kept for the next call
         h_next = ca.if_else(h > 0, ca.fmin(settings.max_step, h * factor), h_try)
         t_new = ca.if_else(accepted, t + h, t)
