@@ -75,14 +75,10 @@ def test_wrong_unit_names_key_value_and_expected_dimension(tmp_path: Path) -> No
 
 def test_negative_mass_is_rejected_naming_value_and_limit(tmp_path: Path) -> None:
     message = str(_case_error(_edited(tmp_path, 'mass = "16000 kg"', 'mass = "-16000 kg"')))
-    assert "mass" in message and "-16000" in message and "> 0" in message
+    # the limit is stated in words by pydantic ("should be greater than 0")
+    assert "mass" in message and "-16000" in message and "greater than 0" in message
 
 
-@pytest.mark.xfail(
-    reason="VehicleSpec._positive (mission/point_mass.py) is a model validator, so the "
-    "error is reported at key path 'vehicle', not 'vehicle.mass' (see report)",
-    strict=True,
-)
 def test_negative_mass_error_has_the_full_key_path(tmp_path: Path) -> None:
     error = _case_error(_edited(tmp_path, 'mass = "16000 kg"', 'mass = "-16000 kg"'))
     assert [issue.key_path for issue in error.issues] == ["vehicle.mass"]

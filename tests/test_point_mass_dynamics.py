@@ -268,12 +268,6 @@ def test_geostationary_radius_matches_the_published_value() -> None:
     assert abs(r_geo - 42164e3) < 500.0
 
 
-@pytest.mark.xfail(
-    reason="point_mass_cartesian.derivative divides v_E by |v_E| (v_hat) and conditions() "
-    "takes asin(v.up/|v|): NaN at exactly zero Earth-relative speed even with zero "
-    "dynamic pressure (lead to regularise; see report)",
-    strict=True,
-)
 def test_body_at_rest_at_geostationary_radius_stays_put_cartesian() -> None:
     """In the rotating frame gravity balances the centrifugal term exactly at r_GEO
     (Curtis 2014, ch. 2, "Circular orbits"): over one sidereal day (86164.1 s) the body
@@ -287,12 +281,6 @@ def test_body_at_rest_at_geostationary_radius_stays_put_cartesian() -> None:
     assert np.linalg.norm(run.states[:, 3:6], axis=1).max() < 1e-6
 
 
-@pytest.mark.xfail(
-    reason="the zero_speed failure event only fires on a crossing, so a run starting at "
-    "zero speed ends with 'the step size collapsed ... (non-finite or stiff right-hand "
-    "side)' instead of naming the zero-speed singularity (see report)",
-    strict=True,
-)
 def test_spherical_state_at_zero_speed_fails_with_a_clear_message() -> None:
     """The spherical equations divide by V: at rest they must stop with a message that
     names the cause (speed / singular state), never produce NaN."""

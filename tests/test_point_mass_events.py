@@ -213,12 +213,6 @@ def test_bank_reversals_hold_the_heading_with_small_steps() -> None:
     _check_reversals(*_reversal_case(max_step=0.2))
 
 
-@pytest.mark.xfail(
-    reason="engine.integrate sets e_prev[j] = 0 after a located event; if the next "
-    "accepted step already crosses the reversal threshold again, crossed() needs "
-    "before > 0 and misses it, so the heading leaves the deadband (see report)",
-    strict=True,
-)
 def test_bank_reversals_hold_the_heading_with_the_case_step() -> None:
     """The same with the case's own max_step (20 s): the result must not depend on it."""
     _check_reversals(*_reversal_case())
