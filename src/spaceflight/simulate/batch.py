@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from spaceflight.simulate.engine import _CHUNK, Compiled, OdeSystem, compile_system
+from spaceflight.simulate.engine import _CHUNK, Compiled, OdeSystem, _first_crossing, compile_system
 from spaceflight.simulate.integrators import IntegratorSettings
 
 
@@ -80,7 +80,8 @@ def integrate_batch(
     m, nx = x0.shape
     specs = system.event_specs
     terminal = np.array([j for j, s in enumerate(specs) if s.action in ("stop", "failure")])
-    direction = np.array([specs[j].direction for j in terminal])[:, None, None]
+    terminal_specs = tuple(specs[j] for j in terminal)
+    armed = [[s.arm_margin is None for s in terminal_specs] for _ in range(m)]
     tol = np.array([settings.rtol, settings.atol])
     z = np.vstack((np.zeros(m), np.full(m, settings.step), x0.T))
     alive = np.ones(m, dtype=bool)
@@ -102,21 +103,28 @@ def integrate_batch(
         acc = ((rec[-2] > 0.5) & (rec[-1] > 0.0)).reshape(n, _CHUNK)
         ev = np.asarray(events_all(t_rec, x_rec, p_rep)).reshape(-1, n, _CHUNK)
         out = np.asarray(outputs_all(t_rec, x_rec, p_rep)).reshape(-1, n, _CHUNK)
-        # crossings between consecutive records (a rejected step repeats its state)
+        # crossings between consecutive records (a rejected step repeats its state), by
+        # the single-run engine's own detector, with each run's arming state
+        first: dict[int, tuple[int, list[int]]] = {}
         now = ev[terminal]
         before = np.concatenate((e_prev[terminal][:, run, None], now[:, :, :-1]), axis=2)
-        down = (before > 0.0) & (now <= 0.0) & (direction <= 0)
-        up = (before < 0.0) & (now >= 0.0) & (direction >= 0)
-        hit = (down | up) & acc[None]
-        any_hit = hit.any(axis=0)  # (n, chunk)
-        first_k = np.where(any_hit.any(axis=1), any_hit.argmax(axis=1), -1)
+        sign_change = ((np.sign(before) != np.sign(now)) & acc[None]).any(axis=(0, 2))
+        unarmed = np.array([not all(armed[i]) for i in run])
+        for r in np.flatnonzero(sign_change | unarmed):
+            column = np.concatenate((e_prev[terminal, run[r], None], ev[terminal, r]), axis=1)
+            column[:, 1:][:, ~acc[r]] = column[:, :-1][:, ~acc[r]]  # hold across rejections
+            found = _first_crossing(terminal_specs, column, armed[run[r]])
+            if found is not None:
+                first[r] = (found[0], [int(terminal[q]) for q in found[1]])
         e_prev[:, run] = ev[:, :, -1]
         # peaks over the accepted steps before each run's terminal event (the event state
         # itself enters through the end outputs)
-        before_end = np.arange(_CHUNK)[None, :] < np.where(first_k < 0, _CHUNK, first_k)[:, None]
-        valid = acc & before_end
+        stop_k = np.array([first[r][0] if r in first else _CHUNK for r in range(n)])
+        valid = acc & (np.arange(_CHUNK)[None, :] < stop_k[:, None])
         peak[run] = np.maximum(peak[run], np.where(valid[None], out, -np.inf).max(axis=2).T)
-        for r in np.flatnonzero(first_k < 0):
+        for r in range(n):
+            if r in first:
+                continue
             i = run[r]
             z[:, i] = z_next[:, r]
             if not np.all(np.isfinite(z[:, i])):
@@ -124,16 +132,19 @@ def integrate_batch(
                 failure[i] = f"t = {z[0, i]:.3f} s: the state became NaN/inf"
             elif z[0, i] >= t_max - 1e-12:
                 alive[i] = False
-        hits = np.flatnonzero(first_k >= 0)
-        if hits.size:
-            k = first_k[hits]
-            which = terminal[hit[:, hits, k].argmax(axis=0)]
-            col = hits * _CHUNK + k
+        if first:
+            # locate every candidate event of every stopping run at once; keep the earliest
+            pairs = [(r, k, j) for r, (k, js) in first.items() for j in js]
+            rr = np.array([q[0] for q in pairs])
+            kk = np.array([q[1] for q in pairs])
+            which = np.array([q[2] for q in pairs])
+            col = rr * _CHUNK + kk
             prev_col = np.maximum(col - 1, 0)
-            t_a = np.where(k > 0, t_rec[prev_col], z[0, run[hits]])
-            x_a = np.where(k > 0, x_rec[:, prev_col], z[2:, run[hits]])
-            t_e, x_e = _locate_many(c, which, t_a, x_a, p[run[hits]], t_rec[col] - t_a)
-            for q, r in enumerate(hits):
+            t_a = np.where(kk > 0, t_rec[prev_col], z[0, run[rr]])
+            x_a = np.where(kk > 0, x_rec[:, prev_col], z[2:, run[rr]])
+            t_e, x_e = _locate_many(c, which, t_a, x_a, p[run[rr]], t_rec[col] - t_a)
+            for r in first:
+                q = min(np.flatnonzero(rr == r), key=lambda idx: t_e[idx])
                 i = run[r]
                 z[0, i], z[2:, i] = t_e[q], x_e[:, q]
                 alive[i] = False

@@ -301,3 +301,65 @@ def sample(
     xs = np.asarray(single.map(n)(t_k, x_k, p_k, h))
     ys = np.asarray(outputs.map(n)(grid, xs, p_k))
     return grid, ys.T
+
+
+def peak(
+    system: OdeSystem,
+    run: Integration,
+    name: str,
+    compiled: Compiled | None = None,
+    sampled: tuple[np.ndarray, np.ndarray] | None = None,
+) -> tuple[float, float]:
+    """Largest value of one output over the run, located independently of the output grid.
+
+    The candidates are the largest value at the integrator's accepted points and, when
+    given, the largest sampled value; around each, the output along the integrator's own
+    step (:func:`~spaceflight.simulate.integrators.single_step_function`) is maximised
+    over the neighbouring steps with a bounded Brent search to 1 ms.
+
+    Parameters
+    ----------
+    system : OdeSystem
+    run : Integration
+    name : str
+        Output column name (``"heat_flux_W_m2"``).
+    compiled : Compiled, optional
+    sampled : (times, values), optional
+        A sampled history of the same output, to add its maximum as a candidate.
+
+    Returns
+    -------
+    value : float
+        The peak, in the output's unit.
+    time : float
+        Its time, [s].
+    """
+    from scipy.optimize import minimize_scalar
+
+    single = compiled.single if compiled else single_step_function(system.rhs)
+    outputs = compiled.outputs if compiled else system.outputs
+    col = system.output_names.index(name)
+    n = run.times.size
+    p_k = np.stack([run.parameters[s] for s in run.segment], axis=1)
+    values = np.asarray(outputs.map(n)(run.times, run.states.T, p_k))[col]
+
+    def at(t: float) -> float:
+        k = int(np.clip(np.searchsorted(run.times, t, side="right") - 1, 0, n - 1))
+        p = run.parameters[run.segment[k]]
+        x = single(run.times[k], run.states[k], p, t - run.times[k])
+        return float(outputs(t, x, p)[col])
+
+    candidates = [float(run.times[int(np.argmax(values))])]
+    if sampled is not None and len(sampled[0]):
+        candidates.append(float(sampled[0][int(np.argmax(sampled[1]))]))
+    best = (float(values.max()), float(run.times[int(np.argmax(values))]))
+    for t_c in candidates:
+        k = int(np.searchsorted(run.times, t_c))
+        lo, hi = run.times[max(k - 1, 0)], run.times[min(k + 1, n - 1)]
+        if hi > lo:
+            found = minimize_scalar(
+                lambda t: -at(t), bounds=(lo, hi), method="bounded", options={"xatol": 1e-3}
+            )
+            if -found.fun > best[0]:
+                best = (float(-found.fun), float(found.x))
+    return best

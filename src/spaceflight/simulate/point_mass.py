@@ -9,7 +9,14 @@ import pandas as pd
 
 from spaceflight.mission.initial_state import initial_state
 from spaceflight.mission.point_mass import PointMassCase
-from spaceflight.simulate.engine import integrate, sample
+from spaceflight.simulate.engine import (
+    Compiled,
+    Integration,
+    compile_system,
+    integrate,
+    peak,
+    sample,
+)
 from spaceflight.simulate.integrators import IntegratorSettings
 from spaceflight.simulate.point_mass_build import PointMassSystem, build_system
 from spaceflight.simulate.result import ConstraintReport, Result, make_summary
@@ -30,22 +37,35 @@ def settings_of(case: PointMassCase) -> IntegratorSettings:
     )
 
 
-def constraint_reports(case: PointMassCase, trajectory: pd.DataFrame) -> list[ConstraintReport]:
-    """Peak value and time of each monitored path constraint."""
+def constraint_reports(
+    system: PointMassSystem, run: Integration, trajectory: pd.DataFrame, compiled: Compiled
+) -> list[ConstraintReport]:
+    """Peak value and time of each monitored path constraint.
+
+    Parameters
+    ----------
+    system : PointMassSystem
+    run : Integration
+        The accepted points of the run.
+    trajectory : pandas.DataFrame
+        The sampled trajectory (its maxima are candidates too).
+    compiled : Compiled
+        The run's compiled Functions.
+
+    Returns
+    -------
+    list of ConstraintReport
+        Peaks located by :func:`spaceflight.simulate.engine.peak`: they do not depend on
+        the output step.
+    """
     reports = []
     for name, column in _CONSTRAINTS.items():
-        limit = getattr(case.constraints, name)
+        limit = getattr(system.case.constraints, name)
         if limit is None or trajectory.empty:
             continue
-        k = int(trajectory[column].to_numpy().argmax())
-        reports.append(
-            ConstraintReport(
-                name,
-                float(limit),
-                float(trajectory[column].iloc[k]),
-                float(trajectory["time_s"].iloc[k]),
-            )
-        )
+        sampled = (trajectory["time_s"].to_numpy(), trajectory[column].to_numpy())
+        value, time = peak(system.functions, run, column, compiled, sampled)
+        reports.append(ConstraintReport(name, float(limit), value, time))
     return reports
 
 
@@ -54,16 +74,40 @@ def simulate_system(
     x0: np.ndarray,
     parameters: np.ndarray | None = None,
     progress: Callable[[float], None] | None = None,
-):
-    """Integrate a built system from ``x0``; returns (Integration, trajectory DataFrame)."""
+) -> tuple[Integration, pd.DataFrame, Compiled]:
+    """Integrate a built system from ``x0`` and sample its outputs.
+
+    Parameters
+    ----------
+    system : PointMassSystem
+    x0 : numpy.ndarray
+        Initial state in the formulation's layout, SI.
+    parameters : numpy.ndarray, optional
+        Parameter vector (``system.parameter_names``); nominal when omitted.
+    progress : callable, optional
+        ``progress(t)`` with the simulated time [s] after each chunk of steps.
+
+    Returns
+    -------
+    run : Integration
+        Accepted points, events, failure.
+    trajectory : pandas.DataFrame
+        Outputs every ``simulation.output_step`` plus every event time.
+    compiled : Compiled
+        The compiled Functions used.
+    """
     case = system.case
     fns = system.functions
+    settings = settings_of(case)
+    compiled = compile_system(fns, settings)
     p = system.nominal_parameters() if parameters is None else np.asarray(parameters, float)
-    run = integrate(fns, x0, p, case.events.max_time, settings_of(case), progress=progress)
-    times, outputs = sample(fns, run, case.simulation.output_step)
+    run = integrate(
+        fns, x0, p, case.events.max_time, settings, progress=progress, compiled=compiled
+    )
+    times, outputs = sample(fns, run, case.simulation.output_step, compiled)
     trajectory = pd.DataFrame(outputs, columns=list(fns.output_names))
     trajectory["time_s"] = times
-    return run, trajectory
+    return run, trajectory, compiled
 
 
 def run_point_mass_case(
@@ -79,7 +123,7 @@ def run_point_mass_case(
     system = build_system(case)
     start = initial_state(case, system.model)
     x0 = start.state_vector(case.simulation.formulation)
-    run, trajectory = simulate_system(system, x0, progress=progress)
+    run, trajectory, compiled = simulate_system(system, x0, progress=progress)
     aero = system.model.aero
     report = aero.check_range(
         trajectory["mach"].to_numpy(),
@@ -105,7 +149,12 @@ def run_point_mass_case(
         "warnings": report.warnings,
     }
     summary = make_summary(
-        case.name, trajectory, run.events, constraint_reports(case, trajectory), extra, run.failure
+        case.name,
+        trajectory,
+        run.events,
+        constraint_reports(system, run, trajectory, compiled),
+        extra,
+        run.failure,
     )
     return Result(case.name, "point-mass", trajectory, summary, run.failure)
 
