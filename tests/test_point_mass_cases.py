@@ -220,6 +220,9 @@ def test_hermes_summary_follows_the_design_contract() -> None:
         assert c["satisfied"] == (c["max"] <= c["limit"])
         column = {"heat_flux": "heat_flux_W_m2",
                   "dynamic_pressure": "dynamic_pressure_Pa"}[c["name"]]
-        assert c["max"] == pytest.approx(summary["max"][column])
+        # the constraint peak is located between output samples (engine.peak), so it is
+        # at least the sampled maximum and within the sampling's curvature error of it
+        assert c["max"] >= summary["max"][column] * (1 - 1e-12)
+        assert c["max"] == pytest.approx(summary["max"][column], rel=1e-4)
     assert "failure" not in summary and result.failure is None
     assert summary["final"]["altitude_m"] == pytest.approx(10e3, abs=1.0)

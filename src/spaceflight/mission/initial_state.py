@@ -155,12 +155,12 @@ def orbit_initial_state(
         spec.argument_of_periapsis,
         spec.true_anomaly,
     )
-    r_p = spec.semi_major_axis * (1.0 - spec.eccentricity)
     if spec.deorbit_periapsis_altitude is None:
-        if r_p < model.shape.polar_radius and not spec.allow_subsurface_periapsis:
+        h_p = _altitude_on_orbit(model, elements, 0.0)
+        if h_p < 0.0 and not spec.allow_subsurface_periapsis:
             raise ValueError(
-                f"initial: the elements' periapsis radius {r_p / 1e3:.1f} km lies below the "
-                f"surface (polar radius {model.shape.polar_radius / 1e3:.1f} km); set "
+                f"initial: the elements' periapsis lies {-h_p / 1e3:.1f} km below the surface "
+                f"(periapsis radius {elements.periapsis_radius / 1e3:.1f} km); set "
                 "initial.allow_subsurface_periapsis = true for a suborbital start"
             )
         if spec.start_altitude is not None:
@@ -174,6 +174,12 @@ def orbit_initial_state(
     cs = elements.to_cartesian(mu)
     r_I, v_I = cs.position, cs.velocity
     r_a = float(np.linalg.norm(r_I))
+    if spec.deorbit_periapsis_altitude < 0.0 and not spec.allow_subsurface_periapsis:
+        raise ValueError(
+            f"initial.deorbit_periapsis_altitude = {spec.deorbit_periapsis_altitude / 1e3:.1f} km "
+            "puts the periapsis below the surface; allowed: >= 0 km, or set "
+            "initial.allow_subsurface_periapsis = true"
+        )
     r_p_new = model.shape.equatorial_radius + spec.deorbit_periapsis_altitude
     if not r_p_new < r_a:
         raise ValueError(

@@ -7,6 +7,7 @@ from collections.abc import Callable
 import numpy as np
 import pandas as pd
 
+from spaceflight.environment.shapes import Spheroid
 from spaceflight.mission.initial_state import initial_state
 from spaceflight.mission.point_mass import PointMassCase
 from spaceflight.simulate.engine import (
@@ -138,15 +139,16 @@ def run_point_mass_case(
             "mach": case.events.target_mach,
             "final_altitude_m": float(final["altitude_m"]),
             "final_mach": float(final["mach"]),
+            "met": _target_met(case, run, final),
         },
-        "downrange_km": _downrange_km(trajectory),
+        "downrange_km": _downrange_km(trajectory, system.model.shape),
         "integration": {
             "accepted_steps": int(len(run.times) - 1),
             "rejected_steps": run.steps_rejected,
             "method": case.simulation.integrator,
             "formulation": case.simulation.formulation,
         },
-        "warnings": report.warnings,
+        "warnings": report.warnings + _atmosphere_warnings(system, trajectory),
     }
     summary = make_summary(
         case.name,
@@ -159,9 +161,45 @@ def run_point_mass_case(
     return Result(case.name, "point-mass", trajectory, summary, run.failure)
 
 
-def _downrange_km(trajectory: pd.DataFrame) -> float:
-    """Great-circle distance from the first to the last point on a 6371 km sphere, [km]."""
+def _atmosphere_warnings(system: PointMassSystem, trajectory: pd.DataFrame) -> list[str]:
+    """Recorded warnings where the run left the atmosphere model's declared range.
+
+    Above its top (1000 km for US76) the model continues ln p and ln rho linearly, a
+    documented extrapolation (see :mod:`spaceflight.environment.us76`); it is reported,
+    not hidden.
+    """
+    limits = getattr(system.model.atmosphere, "limits", None)
+    if limits is None or trajectory.empty:
+        return []
+    name = type(system.model.atmosphere).__name__
+    h, t = trajectory["altitude_m"].to_numpy(), trajectory["time_s"].to_numpy()
+    out = []
+    for mask, side, limit in (
+        (h > limits[1], "above", limits[1]),
+        (h < limits[0], "below", limits[0]),
+    ):
+        if mask.any():
+            out.append(
+                f"atmosphere: altitude {side} the {name} limit {limit / 1e3:.0f} km from "
+                f"t = {t[mask][0]:.0f} s ({int(mask.sum())} samples); the model is extrapolated"
+            )
+    return out
+
+
+def _target_met(case: PointMassCase, run: Integration, final: pd.Series) -> bool:
+    """True when the run ended at the target altitude with the target Mach (0.005)."""
+    if not run.events or run.events[-1].name != "target_reached":
+        return False
+    target_mach = case.events.target_mach
+    return target_mach is None or abs(float(final["mach"]) - target_mach) <= 5e-3
+
+
+def _downrange_km(trajectory: pd.DataFrame, shape: Spheroid) -> float:
+    """Great-circle distance from the first to the last point, [km], on the sphere of the
+    case's spheroid mean radius :math:`(2a + b)/3` (IUGG mean radius; Moritz, "Geodetic
+    Reference System 1980", J. Geodesy 74, 2000)."""
     lat = np.radians(trajectory["latitude_deg"].to_numpy()[[0, -1]])
     lon = np.radians(trajectory["longitude_deg"].to_numpy()[[0, -1]])
     c = np.sin(lat[0]) * np.sin(lat[1]) + np.cos(lat[0]) * np.cos(lat[1]) * np.cos(lon[1] - lon[0])
-    return float(6371.0088 * np.arccos(np.clip(c, -1.0, 1.0)))
+    mean_radius_km = (2.0 * shape.equatorial_radius + shape.polar_radius) / 3.0 / 1e3
+    return float(mean_radius_km * np.arccos(np.clip(c, -1.0, 1.0)))
