@@ -88,6 +88,18 @@ def compile_system(
     """Build (and, where a C compiler exists, compile) the Functions of ``system``.
 
     The chunk of ``_CHUNK`` steps chains the compiled step with ``mapaccum``.
+
+    Parameters
+    ----------
+    system : OdeSystem
+    settings : IntegratorSettings
+        The integrator whose step is built.
+    codegen : bool
+        Compile to C when a compiler exists (otherwise CasADi's virtual machine runs).
+
+    Returns
+    -------
+    Compiled
     """
     step, backend = compile_function(step_function(system.rhs, settings), codegen)
     single, _ = compile_function(single_step_function(system.rhs), codegen)
@@ -149,8 +161,34 @@ def integrate(
     """Integrate ``system`` from ``(t0, x0)`` until a stop event, a failure or ``t_max``.
 
     Events are checked at every accepted step and located inside it by root finding
-    (:func:`spaceflight.simulate.events.locate`), never by the output step. A non-finite
-    state stops the run as a failure at the last finite point.
+    (:func:`spaceflight.simulate.events.locate`), never by the output step; when several
+    cross in one step the earliest is handled. A non-finite state stops the run as a
+    failure at the last finite point, and a failure condition already met at ``t0``
+    stops it at once.
+
+    Parameters
+    ----------
+    system : OdeSystem
+        Right-hand side, events and outputs.
+    x0 : numpy.ndarray
+        Initial state in the system's layout, SI.
+    p0 : numpy.ndarray
+        Parameter vector (flip events change it segment by segment).
+    t_max : float
+        Time limit, [s]; reaching it records a ``time_limit`` event.
+    settings : IntegratorSettings
+        Method and tolerances.
+    t0 : float
+        Initial time, [s].
+    progress : callable, optional
+        ``progress(t)`` after each chunk of steps, t in [s].
+    compiled : Compiled, optional
+        Pre-built Functions (:func:`compile_system`); built here when omitted.
+
+    Returns
+    -------
+    Integration
+        Accepted points, parameter segments, events and the failure message (or None).
     """
     c = compiled or compile_system(system, settings)
     tol = np.array([settings.rtol, settings.atol])
@@ -279,6 +317,16 @@ def sample(
     Each sample is taken by one integrator step from the preceding accepted point, so
     it carries the integration's own accuracy and the trajectory does not depend on the
     output grid.
+
+    Parameters
+    ----------
+    system : OdeSystem
+    run : Integration
+        The run to sample.
+    output_step : float
+        Grid spacing, [s].
+    compiled : Compiled, optional
+        Compiled Functions of the run (faster); the system's own otherwise.
 
     Returns
     -------

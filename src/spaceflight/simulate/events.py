@@ -60,6 +60,25 @@ def locate(
     the accepted point ``(t_a, x_a)`` and its root found with Brent's method to
     ``time_tolerance`` [s] (1 microsecond by default, well inside the 1 ms required).
 
+    Parameters
+    ----------
+    single_step : casadi.Function
+        ``single(t, x, p, h) -> x(t + h)`` (one dopri5 step of size h).
+    events : casadi.Function
+        ``events(t, x, p) -> e``.
+    index : int
+        Row of the event function that crosses.
+    t_a : float
+        Time of the accepted point before the crossing, [s].
+    x_a : numpy.ndarray
+        State there.
+    p : numpy.ndarray
+        Parameter vector.
+    h_max : float
+        Length of the step that contains the crossing, [s].
+    time_tolerance : float
+        Root tolerance, [s].
+
     Returns
     -------
     t_event : float
