@@ -14,7 +14,7 @@ integrator's step/chunk Functions (package); building the interpolators (baselin
 
 Usage::
 
-    python benchmarks/bench_hermes_solve_ivp.py [--repeat 5] [--cli-repeat 3] [--skip-cli]
+    python benchmarks/bench_hermes_solve_ivp.py [--repeat 7] [--cli-repeat 3] [--skip-cli]
 """
 
 from __future__ import annotations
@@ -56,7 +56,7 @@ def best_of(n: int, fn) -> tuple[float, object]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--repeat", type=int, default=7)
     parser.add_argument("--cli-repeat", type=int, default=3)
     parser.add_argument("--skip-cli", action="store_true")
     args = parser.parse_args()
@@ -77,24 +77,12 @@ def main() -> None:
           f"max_step {settings.max_step:g} s; build + compile (not timed) {build_s:.2f} s, "
           f"backend {compiled.backend!r}")
 
-    def package_run():
-        return engine.integrate(fns, x0, p, t_max, settings, compiled=compiled)
-
-    def package_run_vm():
-        return engine.integrate(fns, x0, p, t_max, settings, compiled=vm)
-
-    package_run()  # warm-up
-    t_pkg, run = best_of(args.repeat, package_run)
-    package_run_vm()
-    t_pkg_vm, _ = best_of(args.repeat, package_run_vm)
-    t_end_pkg = run.events[-1].time_s
-    print(f"spaceflight engine.integrate: best of {args.repeat}: {t_pkg * 1e3:.1f} ms "
-          f"({len(run.times) - 1} accepted, {run.steps_rejected} rejected steps); "
-          f"final event {run.events[-1].name} at {t_end_pkg:.3f} s")
-    print(f"  (same on CasADi's virtual machine, no C code generation: {t_pkg_vm * 1e3:.1f} ms)")
-
-    baselines = (("RegularGridInterpolator aero", False), ("hand-written bilinear aero", True))
-    for label, hand in baselines:
+    runners = {
+        "spaceflight": lambda: engine.integrate(fns, x0, p, t_max, settings, compiled=compiled),
+        "spaceflight-vm": lambda: engine.integrate(fns, x0, p, t_max, settings, compiled=vm),
+    }
+    baselines = {"RegularGridInterpolator aero": False, "hand-written bilinear aero": True}
+    for label, hand in baselines.items():
         baseline = NumpyPointMass.from_system(system, hand_bilinear=hand)
 
         def event(t, x, baseline=baseline):
@@ -102,12 +90,26 @@ def main() -> None:
 
         event.terminal = True
         event.direction = -1
+        runners[label] = (lambda baseline=baseline, event=event: solve_ivp(
+            baseline, (0.0, t_max), x0, method="RK45", rtol=1e-8, atol=1e-8, events=event,
+            max_step=settings.max_step))
 
-        def scipy_run(baseline=baseline, event=event):
-            return solve_ivp(baseline, (0.0, t_max), x0, method="RK45", rtol=1e-8, atol=1e-8,
-                             events=event, max_step=settings.max_step)
-
-        t_sp, sol = best_of(args.repeat, scipy_run)
+    # interleaved repetitions: machine load (shared CI runners) hits every runner alike
+    best = {name: float("inf") for name in runners}
+    outputs = {name: fn() for name, fn in runners.items()}  # warm-up
+    for _ in range(args.repeat):
+        for name, fn in runners.items():
+            start = time.perf_counter()
+            outputs[name] = fn()
+            best[name] = min(best[name], time.perf_counter() - start)
+    t_pkg, t_pkg_vm, run = best["spaceflight"], best["spaceflight-vm"], outputs["spaceflight"]
+    t_end_pkg = run.events[-1].time_s
+    print(f"spaceflight engine.integrate: best of {args.repeat}: {t_pkg * 1e3:.1f} ms "
+          f"({len(run.times) - 1} accepted, {run.steps_rejected} rejected steps); "
+          f"final event {run.events[-1].name} at {t_end_pkg:.3f} s")
+    print(f"  (same on CasADi's virtual machine, no C code generation: {t_pkg_vm * 1e3:.1f} ms)")
+    for label in baselines:
+        t_sp, sol = best[label], outputs[label]
         t_end_sp = float(sol.t_events[0][0])
         print(f"scipy solve_ivp RK45 + NumPy rhs ({label}): best of {args.repeat}: "
               f"{t_sp * 1e3:.1f} ms ({sol.nfev} rhs calls, {sol.t.size - 1} steps); "

@@ -400,3 +400,54 @@ def test_rk4_agrees_with_dopri5_within_its_truncation_error() -> None:
             err, halving = np.abs(yh - y), np.abs(yh - yh2)
         assert err.max() < bound, (column, err.max())
         assert err.max() <= 3.0 * halving.max() + 1e-3 * bound, (column, err.max(), halving.max())
+
+
+# ------------------------------------------------------------ vertical flight
+def _vertical_dive_case(formulation: str, max_time: float) -> PointMassCase:
+    # 20 km, 600 m/s, 85 deg dive, bank 180 deg: the lift (about 0.06 rad/s of turn rate)
+    # pushes the flight-path angle through -90 deg within 2 s.
+    shipped = _shipped()
+    return _modified(
+        shipped,
+        initial=dict(type="spherical", altitude=20e3, longitude=0.3, latitude=math.radians(10.0),
+                     speed=600.0, flight_path_angle=math.radians(-85.0), heading=0.0),
+        guidance=dict(angle_of_attack=shipped.guidance.angle_of_attack.model_dump(),
+                      bank=dict(start_value=math.pi, end_value=math.pi)),
+        simulation=dict(formulation=formulation),
+        events=dict(target_altitude=None, max_time=max_time),
+    )
+
+
+def test_spherical_formulation_stops_in_vertical_flight_with_a_named_cause() -> None:
+    """Seed 001 sec. 2: the spherical state is undetermined in vertical flight; the run
+    must stop as a failure naming it (cos(gamma) -> 0), without NaN."""
+    result = run_point_mass_case(_vertical_dive_case("spherical", 100.0))
+    assert result.failure is not None and "vertical" in result.failure
+    assert result.trajectory.notna().all().all()
+    assert result.trajectory["flight_path_angle_deg"].min() >= -90.0
+
+
+def test_cartesian_vertical_dive_ends_in_bounded_work() -> None:
+    """The Cartesian state has no singularity, but its lift direction (built from v x r)
+    flips sign through exactly vertical flight; with the lift pushing towards the
+    vertical from both sides the right-hand side is discontinuous there. The run must
+    still end in bounded work: 8 s of flight in fewer than 20,000 accepted steps (the
+    dopri5 step is ~1 s elsewhere), either flying on or stopping with a named cause,
+    never NaN."""
+    system = build_system(_vertical_dive_case("cartesian", 8.0))
+    case = system.case
+    x0 = initial_state(case, system.model).state_vector("cartesian")
+    steps: list[float] = []
+
+    def budget(t: float) -> None:
+        steps.append(t)
+        if len(steps) > 20_000 // 64 + 10:  # progress is reported once per 64-step chunk
+            raise RuntimeError(f"integration stuck near t = {t:.4f} s "
+                               f"({len(steps)} chunks of 64 steps)")
+
+    run = integrate(system.functions, x0, system.nominal_parameters(), case.events.max_time,
+                    settings_of(case), progress=budget)
+    assert len(run.times) < 20_000
+    assert np.all(np.isfinite(run.states))
+    if run.failure is not None:
+        assert run.failure.startswith("t = ")

@@ -12,7 +12,7 @@ import sys
 from pathlib import Path
 
 DOCS = Path(__file__).resolve().parents[1] / "docs"
-SECTIONS = ("hermes", "frames", "environment", "vehicle", "cr3bp", "attitude",
+SECTIONS = ("hermes", "point_mass", "frames", "environment", "vehicle", "cr3bp", "attitude",
             "io-casefile", "plots_io")
 HEADER = """# Validation
 

@@ -162,7 +162,7 @@ def singularity_margin(cond: dict[str, Expression]) -> Expression:
 
     .. math:: s = \\min(|\\cos\\delta|, |\\cos\\gamma|) - 10^{-6}
 
-    It crosses zero within about 0.06 deg of a pole or of vertical flight.
+    It crosses zero within 1e-6 rad (6e-5 deg) of a pole or of vertical flight.
     """
     return (
         ca.fmin(ca.fabs(ca.cos(cond["latitude"])), ca.fabs(ca.cos(cond["flight_path_angle"])))

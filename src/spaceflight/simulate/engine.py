@@ -244,6 +244,17 @@ def integrate(
                     "(non-finite or stiff right-hand side)"
                 )
                 break
+        attempted = len(times) + rejected
+        if failure is None and stop_here is None and rt.size == _CHUNK and (
+            np.all(np.diff(np.concatenate(([t], rt))) < settings.min_step)
+        ):
+            failure = (
+                f"t = {rt[-1]:.6f} s: the step size stays below {settings.min_step:g} s "
+                "(a discontinuous or stiff right-hand side; in the Cartesian form, lift in "
+                "exactly vertical flight, where the bank angle is undefined)"
+            )
+        elif failure is None and attempted > settings.max_steps:
+            failure = f"t = {t:.3f} s: step budget of {settings.max_steps} steps exceeded"
         if stop_here is None:
             times.extend(rt.tolist())
             states.extend(rx.T.copy())

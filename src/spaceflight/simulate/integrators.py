@@ -55,6 +55,11 @@ class IntegratorSettings:
         Fixed step for rk4, or the first trial step for dopri5, [s].
     max_step : float
         Largest step dopri5 may take, [s].
+    min_step : float
+        Smallest step dopri5 may keep taking, [s]: a whole chunk of accepted steps below
+        it stops the run as a failure (a discontinuous or stiff right-hand side).
+    max_steps : int
+        Step budget of one run (accepted and rejected); exceeding it is a failure.
     """
 
     method: IntegratorName = "dopri5"
@@ -62,11 +67,13 @@ class IntegratorSettings:
     atol: float = 1e-8
     step: float = 1.0
     max_step: float = 50.0
+    min_step: float = 1e-4
+    max_steps: int = 2_000_000
 
     def __post_init__(self) -> None:
         if self.method not in ("dopri5", "rk4"):
             raise ValueError(f"integrator method {self.method!r}: allowed 'dopri5', 'rk4'")
-        for name in ("rtol", "atol", "step", "max_step"):
+        for name in ("rtol", "atol", "step", "max_step", "min_step", "max_steps"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"integrator {name} must be > 0, got {getattr(self, name)}")
 
