@@ -29,6 +29,7 @@ import casadi as ca
 import numpy as np
 
 from spaceflight.simulate.codegen import compile_function as _compile
+from spaceflight.simulate.integrators import rk4_increment
 
 __all__ = ["compile_function", "cvodes_propagate", "rk4_propagator", "rk4_step_function"]
 
@@ -36,7 +37,8 @@ __all__ = ["compile_function", "cvodes_propagate", "rk4_propagator", "rk4_step_f
 def rk4_step_function(f: ca.Function, quaternion_slice: slice | None = slice(0, 4)) -> ca.Function:
     """One RK4 step ``(x, u, p, dt) -> x_next`` of the autonomous ``f(t, x, u, p)``.
 
-    .. math:: x_{k+1} = x_k + \\tfrac{h}{6}(k_1 + 2k_2 + 2k_3 + k_4)
+    The step is :func:`spaceflight.simulate.integrators.rk4_increment` (one RK4 in the
+    package); the attitude models are autonomous, so it is taken at t = 0.
     """
     nx = f.size1_in(1)
     nu = f.size1_in(2)
@@ -45,12 +47,7 @@ def rk4_step_function(f: ca.Function, quaternion_slice: slice | None = slice(0, 
     u = ca.SX.sym("u", nu)
     p = ca.SX.sym("p", np_)
     h = ca.SX.sym("dt")
-    t = ca.SX(0)
-    k1 = f(t, x, u, p)
-    k2 = f(t, x + 0.5 * h * k1, u, p)
-    k3 = f(t, x + 0.5 * h * k2, u, p)
-    k4 = f(t, x + h * k3, u, p)
-    x_next = x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+    x_next = rk4_increment(f, 0.0, x, h, u, p)
     return ca.Function("rk4_step", [x, u, p, h], [x_next], ["x", "u", "p", "dt"], ["x_next"])
 
 

@@ -78,6 +78,38 @@ class IntegratorSettings:
                 raise ValueError(f"integrator {name} must be > 0, got {getattr(self, name)}")
 
 
+def rk4_increment(f: ca.Function, t, x, h, *args):
+    """The classical fourth-order Runge-Kutta step of ``xdot = f(t, x, *args)``.
+
+    .. math::
+
+        x_{k+1} = x_k + \\tfrac{h}{6}(k_1 + 2k_2 + 2k_3 + k_4)
+
+    Parameters
+    ----------
+    f : casadi.Function
+        Right-hand side ``f(t, x, *args)``.
+    t, x, h
+        Time [s], state and step [s] (CasADi symbols or numbers).
+    *args
+        Further inputs of ``f`` held constant over the step (parameters, controls).
+
+    Returns
+    -------
+    The state after the step (same type as ``x``).
+
+    References
+    ----------
+    Hairer, Norsett & Wanner, *Solving Ordinary Differential Equations I*, 2nd ed.,
+    1993, sec. II.1, Table 1.2.
+    """
+    k1 = f(t, x, *args)
+    k2 = f(t + h / 2, x + h / 2 * k1, *args)
+    k3 = f(t + h / 2, x + h / 2 * k2, *args)
+    k4 = f(t + h, x + h * k3, *args)
+    return x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+
 def _stages(f: ca.Function, t, x, p, h, a_rows, c):
     ks = []
     for ci, row in zip(c, a_rows, strict=True):
@@ -111,11 +143,7 @@ def step_function(f: ca.Function, settings: IntegratorSettings) -> ca.Function:
     t, h_try, x = z[0], z[1], z[2:]
     h = ca.fmax(ca.fmin(h_try, t_end - t), 0.0)
     if settings.method == "rk4":
-        k1 = f(t, x, p)
-        k2 = f(t + h / 2, x + h / 2 * k1, p)
-        k3 = f(t + h / 2, x + h / 2 * k2, p)
-        k4 = f(t + h, x + h * k3, p)
-        x_new = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        x_new = rk4_increment(f, t, x, h, p)
         z_next = ca.vertcat(t + h, h_try, x_new)
         record = ca.vertcat(t + h, x_new, 1.0, h)
     else:
