@@ -9,7 +9,7 @@ from __future__ import annotations
 import re
 from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from spaceflight.mission.quantity import (
     Angle,
@@ -114,6 +114,13 @@ class AoaSchedule(CaseModel):
     offset: Angle = 0.0
     scale: float = 1.0
 
+    @field_validator("mach")
+    @classmethod
+    def _increasing_mach(cls, mach: list[float]) -> list[float]:
+        if any(b <= a for a, b in zip(mach, mach[1:], strict=False)):
+            raise ValueError(f"must be strictly increasing, got {mach}")
+        return mach
+
     @model_validator(mode="after")
     def _increasing(self) -> AoaSchedule:
         if len(self.mach) != len(self.angle_of_attack) or len(self.mach) < 2:
@@ -122,8 +129,6 @@ class AoaSchedule(CaseModel):
                 f"{len(self.angle_of_attack)}: "
                 "they must have the same length, at least 2"
             )
-        if any(b <= a for a, b in zip(self.mach, self.mach[1:], strict=False)):
-            raise ValueError(f"mach must be strictly increasing, got {self.mach}")
         return self
 
 
