@@ -55,6 +55,23 @@ def build_parser() -> argparse.ArgumentParser:
     target.add_argument(
         "--write-case", type=Path, default=None, metavar="PATH", help="write the targeted case"
     )
+    spread = commands.add_parser(
+        "dispersion", help="Monte Carlo dispersion of a point-mass case, as one batch"
+    )
+    spread.add_argument("case", metavar="CASE", help="shipped case name or TOML file path")
+    spread.add_argument("--runs", type=int, default=1000, help="number of runs (run 0 nominal)")
+    spread.add_argument("--seed", type=int, default=0, help="random seed")
+    spread.add_argument(
+        "--fpa-deg",
+        type=float,
+        default=0.1,
+        help="initial flight-path angle dispersion, +- deg (uniform)",
+    )
+    spread.add_argument("--density", type=float, default=0.10, help="density factor 1 +- this")
+    spread.add_argument("--lift", type=float, default=0.05, help="CL factor 1 +- this")
+    spread.add_argument("--drag", type=float, default=0.0, help="CD factor 1 +- this")
+    spread.add_argument("--out", type=Path, default=None, help="output folder")
+    spread.add_argument("--no-plots", action="store_true", help="do not draw the figures")
     return parser
 
 
@@ -148,6 +165,60 @@ def _cmd_target(args: argparse.Namespace) -> int:
     return exit_status
 
 
+def _cmd_dispersion(args: argparse.Namespace) -> int:
+    import math
+
+    from spaceflight.analysis.dispersion import Dispersions, monte_carlo
+    from spaceflight.api import read_case
+    from spaceflight.cli.report import print_mapping
+
+    for name in ("fpa_deg", "density", "lift", "drag"):
+        if not getattr(args, name) >= 0:
+            raise ValueError(f"--{name.replace('_', '-')} = {getattr(args, name)}: must be >= 0")
+    loaded = read_case(args.case)
+    spread = Dispersions(math.radians(args.fpa_deg), args.density, args.lift, args.drag)
+    console = _console()
+    if sys.stderr.isatty():
+        from rich.progress import Progress
+
+        with Progress(console=_console(stderr=True), transient=True) as bar:
+            task = bar.add_task("runs finished", total=args.runs)
+            mc = monte_carlo(
+                loaded.model,
+                args.runs,
+                spread,
+                args.seed,
+                progress=lambda done, total: bar.update(task, completed=done),
+            )
+    else:
+        mc = monte_carlo(loaded.model, args.runs, spread, args.seed)
+    out_dir = args.out or _default_out(loaded.model, "-dispersion")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    mc.runs.to_csv(out_dir / "runs.csv", index=False)
+    stats = mc.statistics()
+    stats.to_csv(out_dir / "statistics.csv")
+    rows = [
+        (
+            f"{col} mean / std / min / max",
+            f"{stats.loc[col, 'mean']:.6g} / {stats.loc[col, 'std']:.3g} / "
+            f"{stats.loc[col, 'min']:.6g} / {stats.loc[col, 'max']:.6g}",
+        )
+        for col in ("end_time_s", "mach", "max_heat_flux_W_m2", "max_dynamic_pressure_Pa")
+    ]
+    print_mapping(console, f"{args.runs} runs of {loaded.model.name}", rows)
+    written = [out_dir / "runs.csv", out_dir / "statistics.csv"]
+    if not args.no_plots:
+        from spaceflight.plots.dispersion import plot_dispersion
+
+        written += plot_dispersion(mc.runs, loaded.model.name, out_dir)
+    console.print(f"wrote {', '.join(str(p) for p in written)}", soft_wrap=True)
+    failed = int(mc.runs["failure"].notna().sum())
+    if failed:
+        _error(f"{failed} of {args.runs} runs ended in a physics failure (see runs.csv)")
+        return EXIT_FAILURE
+    return EXIT_OK
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``spaceflight`` command line.
 
@@ -173,6 +244,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_cases()
         if args.command == "run":
             return _cmd_run(args)
+        if args.command == "dispersion":
+            return _cmd_dispersion(args)
         return _cmd_target(args)
     except CaseError as error:
         if args.debug:
