@@ -124,8 +124,8 @@ def _plot_time_series(
 
     time_s = trajectory["time_s"].to_numpy(dtype=float)
     figure, axes = new_figure()
+    _time_axis(axes, time_s)  # first: the event labels are spaced on the time axis
     add_events(axes, events)
-    _time_axis(axes, time_s)
     if failure:
         add_footnote(figure, _failure_note(failure))
     written: list[Path] = []

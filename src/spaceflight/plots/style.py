@@ -15,6 +15,8 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
@@ -176,15 +178,24 @@ def add_events(axes: Axes, events: Sequence[Mapping[str, Any]], label: bool = Tr
         Write the event name next to the line (at the top of the axes).
     """
     transform = axes.get_xaxis_transform()  # x in data, y in axes fraction
+    x_min, x_max = axes.dataLim.intervalx  # the data's span (limits autoscale lazily)
+    if not (np.isfinite(x_min) and np.isfinite(x_max)) or x_max <= x_min:
+        x_min, x_max = axes.get_xlim()
+    close = 0.03 * abs(x_max - x_min)  # labels nearer than this would overlap
+    previous, level = None, 0
     for event in events:
         time_s = event.get("time_s")
         if not isinstance(time_s, (int, float)) or time_s != time_s:
             continue
         axes.axvline(time_s, color=EVENT_COLOR, linestyle=":", linewidth=1.0, zorder=1)
         if label:
+            level = (
+                (level + 1) % 2 if previous is not None and abs(time_s - previous) < close else 0
+            )
+            previous = time_s
             axes.text(
                 time_s,
-                0.98,
+                0.98 - 0.45 * level,
                 f" {event.get('name', '')}",
                 transform=transform,
                 rotation=90,
