@@ -7,8 +7,8 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.optimize import brentq
 
+from spaceflight._numerics import bracketed_root
 from spaceflight.dynamics.point_mass_model import PointMassModel
 from spaceflight.frames import anomaly
 from spaceflight.frames.earth import inertial_to_earth_fixed
@@ -121,7 +121,7 @@ def _anomaly_at_altitude(
             f"{f(hi) / 1e3 + altitude / 1e3:.1f} km "
             "on this branch)"
         )
-    return float(brentq(f, lo, hi, xtol=1e-13))
+    return float(bracketed_root(f, lo, hi, xtol=1e-13))
 
 
 def orbit_initial_state(
@@ -207,7 +207,7 @@ def orbit_initial_state(
         raise ValueError(
             f"the de-orbit arc never descends to the interface altitude {h_i / 1e3:.1f} km"
         )
-    nu_i = brentq(f, np.pi, 2.0 * np.pi, xtol=1e-13)
+    nu_i = bracketed_root(f, np.pi, 2.0 * np.pi, xtol=1e-13)
     n = np.sqrt(mu / transfer.semi_major_axis**3)
     coast = (anomaly.true_to_mean_anomaly(nu_i, e) % (2 * np.pi) - np.pi) / n
     arrival = replace(transfer, true_anomaly=nu_i).to_cartesian(mu)
@@ -243,7 +243,7 @@ def initial_state(case: PointMassCase, model: PointMassModel) -> InitialState:
 def _radius_at_altitude(model: PointMassModel, altitude: float, latitude: float) -> float:
     """Geocentric radius whose geodetic altitude at geocentric ``latitude`` is ``altitude``."""
     base = model.shape.equatorial_radius
-    return brentq(
+    return bracketed_root(
         lambda r: float(model.shape.altitude(r, latitude)) - altitude,
         base + altitude - 50e3,
         base + altitude + 50e3,

@@ -245,6 +245,7 @@ def plot_point_mass(result: Result, out_dir: Path) -> list[Path]:
         exist). Empty when the trajectory has no rows or no ``time_s``.
     """
     from spaceflight.plots.groundtrack import plot_groundtrack
+    from spaceflight.plots.parallel import render_two
     from spaceflight.plots.style import figure_style
     from spaceflight.plots.view3d import plot_satellite_view, plot_view3d
 
@@ -257,34 +258,46 @@ def plot_point_mass(result: Result, out_dir: Path) -> list[Path]:
     case_name = result.case_name
     failure = result.failure
     columns = set(trajectory.columns)
-    written: list[Path] = []
-    with figure_style():
-        specs = [spec for spec in TIME_SERIES if spec.column in columns]
-        if specs:
-            written.extend(
-                _plot_time_series(specs, trajectory, summary, case_name, events, failure, plot_dir)
-            )
-        if {"angle_of_attack_deg", "bank_angle_deg"} <= columns:
-            written.append(
-                _plot_angles(trajectory, case_name, events, failure, plot_dir / "aoa_bank.png")
-            )
-        prefix = f"{case_name}: " if case_name else ""
-        if {"latitude_deg", "longitude_deg"} <= columns:
-            written.append(
-                plot_groundtrack(
-                    trajectory,
-                    plot_dir / "groundtrack.png",
-                    title=f"{prefix}ground track",
-                    events=events,
+    prefix = f"{case_name}: " if case_name else ""
+
+    def time_series() -> list[Path]:
+        written: list[Path] = []
+        with figure_style():
+            specs = [spec for spec in TIME_SERIES if spec.column in columns]
+            if specs:
+                written.extend(
+                    _plot_time_series(
+                        specs, trajectory, summary, case_name, events, failure, plot_dir
+                    )
                 )
-            )
-        if {"latitude_deg", "longitude_deg", "altitude_m"} <= columns:
-            written.append(
-                plot_view3d(trajectory, plot_dir / "view3d.png", title=f"{prefix}3-D view")
-            )
-            written.append(
-                plot_satellite_view(
-                    trajectory, plot_dir / "satellite.png", title=f"{prefix}satellite view"
+        return written
+
+    def angles_and_maps() -> list[Path]:
+        written: list[Path] = []
+        with figure_style():
+            if {"angle_of_attack_deg", "bank_angle_deg"} <= columns:
+                written.append(
+                    _plot_angles(trajectory, case_name, events, failure, plot_dir / "aoa_bank.png")
                 )
-            )
-    return written
+            if {"latitude_deg", "longitude_deg"} <= columns:
+                written.append(
+                    plot_groundtrack(
+                        trajectory,
+                        plot_dir / "groundtrack.png",
+                        title=f"{prefix}ground track",
+                        events=events,
+                    )
+                )
+            if {"latitude_deg", "longitude_deg", "altitude_m"} <= columns:
+                written.append(
+                    plot_view3d(trajectory, plot_dir / "view3d.png", title=f"{prefix}3-D view")
+                )
+                written.append(
+                    plot_satellite_view(
+                        trajectory, plot_dir / "satellite.png", title=f"{prefix}satellite view"
+                    )
+                )
+        return written
+
+    plot_dir.mkdir(parents=True, exist_ok=True)
+    return render_two(time_series, angles_and_maps)

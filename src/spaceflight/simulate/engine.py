@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from spaceflight._numerics import bracketed_maximum
 from spaceflight.simulate.codegen import compile_function
 from spaceflight.simulate.events import EventSpec, locate
 from spaceflight.simulate.integrators import (
@@ -245,8 +246,11 @@ def integrate(
                 )
                 break
         attempted = len(times) + rejected
-        if failure is None and stop_here is None and rt.size == _CHUNK and (
-            np.all(np.diff(np.concatenate(([t], rt))) < settings.min_step)
+        if (
+            failure is None
+            and stop_here is None
+            and rt.size == _CHUNK
+            and (np.all(np.diff(np.concatenate(([t], rt))) < settings.min_step))
         ):
             failure = (
                 f"t = {rt[-1]:.6f} s: the step size stays below {settings.min_step:g} s "
@@ -374,7 +378,7 @@ def peak(
     The candidates are the largest value at the integrator's accepted points and, when
     given, the largest sampled value; around each, the output along the integrator's own
     step (:func:`~spaceflight.simulate.integrators.single_step_function`) is maximised
-    over the neighbouring steps with a bounded Brent search to 1 ms.
+    over the neighbouring steps by golden-section search to 1 ms.
 
     Parameters
     ----------
@@ -393,8 +397,6 @@ def peak(
     time : float
         Its time, [s].
     """
-    from scipy.optimize import minimize_scalar
-
     single = compiled.single if compiled else single_step_function(system.rhs)
     outputs = compiled.outputs if compiled else system.outputs
     col = system.output_names.index(name)
@@ -416,9 +418,7 @@ def peak(
         k = int(np.searchsorted(run.times, t_c))
         lo, hi = run.times[max(k - 1, 0)], run.times[min(k + 1, n - 1)]
         if hi > lo:
-            found = minimize_scalar(
-                lambda t: -at(t), bounds=(lo, hi), method="bounded", options={"xatol": 1e-3}
-            )
-            if -found.fun > best[0]:
-                best = (float(-found.fun), float(found.x))
+            t_peak, value = bracketed_maximum(at, lo, hi, xtol=1e-3)
+            if value > best[0]:
+                best = (float(value), float(t_peak))
     return best

@@ -7,7 +7,8 @@ from typing import Literal
 
 import casadi as ca
 import numpy as np
-from scipy.optimize import brentq
+
+from spaceflight._numerics import bracketed_root
 
 EventAction = Literal["stop", "record", "failure", "flip"]
 
@@ -57,8 +58,9 @@ def locate(
     """Locate an event crossing inside the step ``[t_a, t_a + h_max]``.
 
     The event function is evaluated along the integrator's own 5th-order step from
-    the accepted point ``(t_a, x_a)`` and its root found with Brent's method to
-    ``time_tolerance`` [s] (1 microsecond by default, well inside the 1 ms required).
+    the accepted point ``(t_a, x_a)`` and its root found by the Illinois method
+    (:func:`spaceflight._numerics.bracketed_root`) to ``time_tolerance`` [s] (1
+    microsecond by default, well inside the 1 ms required).
 
     Parameters
     ----------
@@ -98,6 +100,6 @@ def locate(
     elif np.sign(f_a) == np.sign(f_b):  # crossing at the very end of the step
         h = h_max
     else:
-        h = brentq(value, 0.0, h_max, xtol=time_tolerance, rtol=1e-15)
+        h = bracketed_root(value, 0.0, h_max, xtol=time_tolerance)
     x_event = np.asarray(single_step(t_a, x_a, p, h)).ravel()
     return t_a + h, x_event
