@@ -3,14 +3,16 @@
 Drawing and PNG encoding are single-threaded in matplotlib; a run's figure set splits
 into two independent groups, so the second group is drawn in a forked child while the
 parent draws the first. The child inherits the imported modules and the data (no
-pickling, no re-import). Where ``fork`` is unavailable, or ``SPACEFLIGHT_SERIAL_PLOTS``
-is set, or the child fails, the groups are drawn one after the other: same files.
+pickling, no re-import). Where ``fork`` is unavailable, other threads are running,
+``SPACEFLIGHT_SERIAL_PLOTS`` is set, or the child fails, the groups are drawn one after
+the other: same files.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import threading
 from collections.abc import Callable
 from pathlib import Path
 
@@ -30,7 +32,13 @@ def render_two(first: Group, second: Group) -> list[Path]:
     list of pathlib.Path
         ``first()``'s paths followed by ``second()``'s.
     """
-    if not hasattr(os, "fork") or os.environ.get("SPACEFLIGHT_SERIAL_PLOTS"):
+    # forking a process that runs other threads (a notebook kernel, a thread pool) can
+    # deadlock the child on a lock another thread held: draw serially then
+    if (
+        not hasattr(os, "fork")
+        or os.environ.get("SPACEFLIGHT_SERIAL_PLOTS")
+        or threading.active_count() > 1
+    ):
         return first() + second()
     read_end, write_end = os.pipe()
     pid = os.fork()
