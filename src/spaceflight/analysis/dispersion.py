@@ -75,6 +75,9 @@ def monte_carlo(
         ``lift_factor``, ``drag_factor``), ``end_event``, ``end_time_s``, the final
         ``altitude_m``, ``mach``, ``latitude_deg``, ``longitude_deg``, and the peaks
         ``max_heat_flux_W_m2``, ``max_dynamic_pressure_Pa``, ``max_load_factor_g``.
+        The peaks are the largest values at the integrator's accepted steps (not refined
+        between steps as single runs' constraint peaks are): for the nominal
+        hermes-aoa-bank run 435,575 W/m^2 against the single run's 435,614 W/m^2.
     """
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs}")
