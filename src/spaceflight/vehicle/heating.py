@@ -215,12 +215,11 @@ def chapman_heat_flux(
     Chapman, NACA TN 4276, 1958; Tauber, NASA TP-2914, 1989 (constant 1.83e-4 and the
     enthalpy factor).
     """
-    _positive("nose_radius", nose_radius)
-    _positive("constant", constant)
     _positive("specific_heat", specific_heat)
     total_enthalpy = specific_heat * free_stream_temperature + 0.5 * speed**2
     wall_enthalpy = specific_heat * wall_temperature
-    cold = constant * (density / nose_radius) ** 0.5 * speed**3
+    # the cold-wall part has the Sutton-Graves form with Chapman's constant
+    cold = sutton_graves_heat_flux(density, speed, nose_radius, constant)
     return cold * (1.0 - wall_enthalpy / total_enthalpy)
 
 
