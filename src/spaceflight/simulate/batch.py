@@ -79,7 +79,7 @@ def integrate_batch(
     p = np.asarray(parameters, dtype=float)
     m, nx = x0.shape
     specs = system.event_specs
-    terminal = np.array([j for j, s in enumerate(specs) if s.action in ("stop", "failure")])
+    terminal = np.array([j for j, s in enumerate(specs) if s.action in ("stop", "failure", "goto")])
     terminal_specs = tuple(specs[j] for j in terminal)
     armed = [[s.arm_margin is None for s in terminal_specs] for _ in range(m)]
     tol = np.array([settings.rtol, settings.atol])

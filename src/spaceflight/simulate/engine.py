@@ -290,7 +290,7 @@ def integrate(
         events.append(Event(spec.name, t_e))
         t, x = t_e, x_e.copy()
         h = max(float(rt[k]) - t_a, 1e-6)
-        if spec.action == "stop":
+        if spec.action in ("stop", "goto"):
             break
         if spec.action == "failure":
             failure = f"t = {t_e:.3f} s: {spec.message or spec.name}"

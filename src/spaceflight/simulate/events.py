@@ -10,7 +10,7 @@ import numpy as np
 
 from spaceflight._numerics import bracketed_root
 
-EventAction = Literal["stop", "record", "failure", "flip"]
+EventAction = Literal["stop", "record", "failure", "flip", "goto"]
 
 
 @dataclass(frozen=True)
@@ -27,7 +27,9 @@ class EventSpec:
     action : {"stop", "record", "failure", "flip"}
         ``stop`` ends the run normally, ``record`` notes the time and goes on,
         ``failure`` ends the run as a physics failure with ``message``, ``flip``
-        multiplies parameter ``flip_index`` by -1 (bank reversal) and goes on.
+        multiplies parameter ``flip_index`` by -1 (bank reversal) and goes on, ``goto``
+        ends the integration like ``stop``; the mission layer then applies the event's
+        state jump and continues in phase ``target`` (:mod:`spaceflight.simulate.mission`).
     arm_margin : float, optional
         When set, the event is armed only after its function has been below
         ``-arm_margin`` (skip-out: the vehicle must first have entered the atmosphere).
@@ -35,6 +37,8 @@ class EventSpec:
         Parameter index flipped by a ``flip`` action.
     message : str
         Failure cause reported with the time.
+    target : str, optional
+        Phase that a ``goto`` event switches to.
     """
 
     name: str
@@ -43,6 +47,7 @@ class EventSpec:
     arm_margin: float | None = None
     flip_index: int | None = None
     message: str = ""
+    target: str | None = None
 
 
 def locate(
