@@ -173,3 +173,24 @@ def test_error_pickles_for_batch_workers(tmp_path: Path) -> None:
     err = DataFileError(tmp_path / "x.csv", "bad", column="CD", line=4)
     again = pickle.loads(pickle.dumps(err))
     assert str(again) == str(err) and again.column == "CD" and again.line == 4
+
+
+def test_hermes_table_bit_identical_to_a_plain_csv_parse() -> None:
+    # The table hermes_aero_table() built before it used read_grid_csv: csv.DictReader,
+    # numpy.unique grids, degrees converted by numpy.deg2rad.
+    import csv
+
+    from spaceflight.vehicle.hermes import hermes_aero_table
+
+    rows = list(csv.DictReader(HERMES_CSV.read_text(encoding="utf-8").splitlines()))
+    mach = np.array([float(r["mach"]) for r in rows])
+    alpha_deg = np.array([float(r["angle_of_attack_deg"]) for r in rows])
+    mach_grid, alpha_grid = np.unique(mach), np.unique(alpha_deg)
+    i, j = np.searchsorted(mach_grid, mach), np.searchsorted(alpha_grid, alpha_deg)
+    table = hermes_aero_table()
+    assert table.grids[0].tobytes() == mach_grid.tobytes()
+    assert table.grids[1].tobytes() == np.deg2rad(alpha_grid).tobytes()
+    for name in ("CL", "CD"):
+        block = np.full((mach_grid.size, alpha_grid.size), np.nan)
+        block[i, j] = [float(r[name]) for r in rows]
+        assert table.coefficients[name].tobytes() == block.tobytes()

@@ -29,7 +29,6 @@ Polhamus, E. C., NASA TN D-3767, 1966; J. Aircraft 8(4), 1971, 193-199.
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
@@ -40,6 +39,7 @@ import numpy as np
 import numpy.typing as npt
 
 from spaceflight.vehicle.aero import AeroTable, Interpolation, OutOfRange
+from spaceflight.vehicle.data_files import read_grid_csv
 
 __all__ = [
     "WingedVehicle",
@@ -143,28 +143,16 @@ def hermes_aero_table(
 
     Notes
     -----
+    Read by :func:`~spaceflight.vehicle.data_files.read_grid_csv` (header
+    ``mach,angle_of_attack_deg,CL,CD``), the loader any user data set goes through.
     Usage in the dynamics: ``c = hermes_aero_table().expressions(mach, alpha)``, then
     :math:`L = \\bar q S C_L`, :math:`D = \\bar q S C_D` with :math:`S` = 73 m^2.
     """
-    text = _data_file("hermes_aero.csv").read_text(encoding="utf-8")
-    rows = list(csv.DictReader(text.splitlines()))
-    mach = np.array([float(r["mach"]) for r in rows])
-    alpha_deg = np.array([float(r["angle_of_attack_deg"]) for r in rows])
-    mach_grid = np.unique(mach)
-    alpha_grid_deg = np.unique(alpha_deg)
-    shape = (mach_grid.size, alpha_grid_deg.size)
-    if len(rows) != shape[0] * shape[1]:
-        raise ValueError(f"hermes_aero.csv: {len(rows)} rows do not form a {shape} grid")
-    i = np.searchsorted(mach_grid, mach)
-    j = np.searchsorted(alpha_grid_deg, alpha_deg)
-    values = {}
-    for name in ("CL", "CD"):
-        block = np.full(shape, np.nan)
-        block[i, j] = [float(r[name]) for r in rows]
-        values[name] = block
+    with resources.as_file(_data_file("hermes_aero.csv")) as path:
+        grids, values = read_grid_csv(path, ("mach", "angle_of_attack"), ("CL", "CD"))
     return AeroTable(
         axes=("mach", "angle_of_attack"),
-        grids=(mach_grid, np.deg2rad(alpha_grid_deg)),
+        grids=grids,
         coefficients=values,
         interpolation=interpolation,
         out_of_range=out_of_range,
