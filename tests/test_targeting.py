@@ -28,12 +28,12 @@ def test_targeting_from_the_papers_guidance_converges() -> None:
     solution = target_case(_paper_guidance())
     assert solution.converged, solution.status
     # terminal conditions met together by the adaptive re-simulation
-    assert abs(solution.miss["altitude_m"]) < 1e-3          # the stop event: 1 mm
+    assert abs(solution.miss["altitude_m"]) < 1e-3  # the stop event: 1 mm
     assert abs(solution.miss["mach"]) < 5e-3
     assert solution.margins["heat_flux"] >= 0.0
     assert solution.margins["dynamic_pressure"] >= 0.0
     # the bank values stay inside the study's 70-80 deg law
-    for name in ("bank_start", "bank_end"):
+    for name in ("guidance.bank.start_value", "guidance.bank.end_value"):
         assert 70.0 - 1e-6 <= math.degrees(solution.parameters[name]) <= 80.0 + 1e-6
     # the NLP's RK4 transcription predicts the adaptive re-simulation's Mach closely
     assert abs(solution.nlp_miss["mach"] - solution.miss["mach"]) < 5e-3
@@ -46,9 +46,11 @@ def test_shipped_case_is_the_targeted_one() -> None:
     solution = target_case(case)
     assert solution.converged
     shipped = {
-        "bank_start": case.guidance.bank.start_value,
-        "bank_end": case.guidance.bank.end_value,
-        "aoa_node_0": case.guidance.angle_of_attack.angle_of_attack[0],
+        "guidance.bank.start_value": case.guidance.bank.start_value,
+        "guidance.bank.end_value": case.guidance.bank.end_value,
+        "guidance.angle_of_attack.angle_of_attack[0]": (
+            case.guidance.angle_of_attack.angle_of_attack[0]
+        ),
     }
     for name, value in shipped.items():
         assert abs(solution.parameters[name] - value) < math.radians(0.5)
@@ -57,5 +59,5 @@ def test_shipped_case_is_the_targeted_one() -> None:
 def test_targeting_rejects_unknown_free_parameter() -> None:
     d = load_case("hermes-aoa-bank").model_dump()
     d["targeting"] = {"free": ["aoa_node_9"]}
-    with pytest.raises(ValueError, match="aoa_node_9"):
+    with pytest.raises(ValueError, match=r"angle_of_attack\[9\]"):
         target_case(PointMassCase.model_validate(d))

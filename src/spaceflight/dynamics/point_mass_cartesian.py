@@ -42,14 +42,15 @@ def _local_axes(
     return up, east, north, lat, lon
 
 
-def conditions(model: PointMassModel, time: Expression, x: Expression, p: Expression) -> dict:
+def conditions(model: PointMassModel, time: Expression, x: dict, p: dict) -> dict:
     """Flight conditions of a Cartesian state, with the same keys as the spherical form.
 
     The geometric outputs (latitude, longitude, flight-path angle, heading) are computed
     from ``r_E`` and ``v_E`` for guidance and output only; the equations of motion do not
     use them.
     """
-    r_E, v_E = x[0:3], x[3:6]
+    r_E = ca.vertcat(x["x_E"], x["y_E"], x["z_E"])
+    v_E = ca.vertcat(x["vx_E"], x["vy_E"], x["vz_E"])
     radius = ca.norm_2(r_E)
     speed = ca.norm_2(v_E)
     up, east, north, lat, lon = _local_axes(r_E)
@@ -63,7 +64,7 @@ def conditions(model: PointMassModel, time: Expression, x: Expression, p: Expres
         latitude=lat,
         flight_path_angle=ca.atan2(v_up, v_horizontal),
         heading=ca.atan2(ca.dot(v_E, east), ca.dot(v_E, north)),
-        mass=x[6],
+        mass=x["mass"],
         r_E=r_E,
         v_E=v_E,
     )
@@ -73,9 +74,8 @@ def conditions(model: PointMassModel, time: Expression, x: Expression, p: Expres
 def derivative(
     model: PointMassModel,
     cond: dict[str, Expression],
-    angle_of_attack: Expression,
-    bank_angle: Expression,
-    p: Expression,
+    controls: dict[str, Expression],
+    p: dict[str, Expression],
 ) -> tuple[Expression, dict[str, Expression]]:
     """State derivative in the rotating Earth-fixed frame.
 
@@ -102,8 +102,9 @@ def derivative(
     r_E, v_E, m = cond["r_E"], cond["v_E"], cond["mass"]
     speed = cond["speed"]
     omega = ca.vertcat(0.0, 0.0, model.rotation_rate)
+    angle_of_attack, bank_angle = controls["angle_of_attack"], controls["bank_angle"]
     aero = aerodynamic_forces(model, cond, angle_of_attack, p)
-    thrust, mass_flow = propulsive_force(model, cond["time"], cond)
+    thrust, mass_flow = propulsive_force(model, cond, controls["throttle"], p)
 
     # at zero Earth-relative speed the aerodynamic forces vanish (q = 0): the guard only
     # keeps the unit vector finite there

@@ -6,8 +6,8 @@ here turn a flight state into flight conditions and forces as CasADi expressions
 so that the spherical and the Cartesian equations of motion use the very same
 atmosphere, aerodynamics and heating (DESIGN.md principle 1).
 
-Dispersion / targeting parameters enter as a symbolic vector ``p`` laid out by
-:data:`PARAMETER_NAMES`: multiplicative factors on density, lift and drag coefficients.
+Model parameters enter by name (:data:`PARAMETERS`): multiplicative factors on density,
+lift and drag coefficients and thrust, and the ignition time of the phase's propulsion.
 """
 
 from __future__ import annotations
@@ -16,13 +16,33 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Protocol
 
+from spaceflight.dynamics.layout import Layout, Variable
 from spaceflight.environment.gravity import GravityField
 from spaceflight.environment.shapes import Spheroid
 
 Expression = Any
 
-#: Names of the model parameters vector ``p`` (all multiplicative, nominal 1).
-PARAMETER_NAMES: tuple[str, ...] = ("density_scale", "lift_scale", "drag_scale")
+#: The model parameters: multiplicative factors (nominal 1, kept positive) and the
+#: ignition time [s] from which a propulsion table's time runs.
+PARAMETERS = Layout(
+    [
+        Variable("density_scale", "1", 0.1, 0.0, float("inf"), 1.0),
+        Variable("lift_scale", "1", 0.1, 0.0, float("inf"), 1.0),
+        Variable("drag_scale", "1", 0.1, 0.0, float("inf"), 1.0),
+        Variable("thrust_scale", "1", 0.1, 0.0, float("inf"), 1.0),
+        Variable("ignition_time", "s", 10.0, nominal=0.0),
+    ]
+)
+#: Names of the model parameters, in vector order.
+PARAMETER_NAMES: tuple[str, ...] = PARAMETERS.names
+
+
+class Propulsion(Protocol):
+    """What the dynamics need of a propulsion model (see ``spaceflight.vehicle``)."""
+
+    def expressions(
+        self, throttle: Expression, ambient_pressure: Expression, **flight: Expression
+    ) -> tuple[Expression, Expression]: ...
 
 
 class Atmosphere(Protocol):
@@ -59,9 +79,10 @@ class PointMassModel:
         Aerodynamic reference area :math:`A_{ref}`, [m^2].
     heat_flux : callable
         ``heat_flux(density [kg/m^3], speed [m/s]) -> q [W/m^2]`` CasADi expression.
-    thrust : callable, optional
-        ``thrust(time, ambient_pressure) -> (thrust [N], mass_flow [kg/s])``; None for
-        unpowered flight. Thrust acts along the body x axis.
+    propulsion : Propulsion, optional
+        ``expressions(throttle, ambient_pressure, time=..., altitude=...) -> (thrust [N],
+        mass_flow [kg/s])``, ``time`` counted from the ignition time; None for unpowered
+        flight. Thrust acts along the body x axis.
     """
 
     gravity: GravityField
@@ -71,7 +92,7 @@ class PointMassModel:
     aero: AeroModel
     reference_area: float
     heat_flux: Callable[[Expression, Expression], Expression]
-    thrust: Callable[[Expression, Expression], tuple[Expression, Expression]] | None = None
+    propulsion: Propulsion | None = None
 
 
 def flight_conditions(
@@ -92,8 +113,8 @@ def flight_conditions(
         Geocentric latitude :math:`\\delta`, [rad].
     speed : SX
         Earth-relative speed (= airspeed, atmosphere co-rotating), [m/s].
-    parameters : SX
-        Model parameters laid out by :data:`PARAMETER_NAMES`.
+    parameters : dict of SX
+        Model parameters by name (:data:`PARAMETERS`).
 
     Returns
     -------
@@ -105,7 +126,7 @@ def flight_conditions(
     """
     altitude = model.shape.altitude(radius, geocentric_latitude)
     air = model.atmosphere.expressions(altitude)
-    density = air["density"] * parameters[0]
+    density = air["density"] * parameters["density_scale"]
     mach = speed / air["speed_of_sound"]
     return {
         "altitude": altitude,
@@ -139,16 +160,31 @@ def aerodynamic_forces(
         ``lift`` [N], ``drag`` [N], ``lift_coefficient``, ``drag_coefficient`` [-].
     """
     coefficients = model.aero.expressions(conditions["mach"], angle_of_attack)
-    cl = coefficients["CL"] * parameters[1]
-    cd = coefficients["CD"] * parameters[2]
+    cl = coefficients["CL"] * parameters["lift_scale"]
+    cd = coefficients["CD"] * parameters["drag_scale"]
     qs = conditions["dynamic_pressure"] * model.reference_area
     return {"lift": qs * cl, "drag": qs * cd, "lift_coefficient": cl, "drag_coefficient": cd}
 
 
 def propulsive_force(
-    model: PointMassModel, time: Expression, conditions: dict[str, Expression]
+    model: PointMassModel,
+    conditions: dict[str, Expression],
+    throttle: Expression,
+    parameters: dict[str, Expression],
 ) -> tuple[Expression, Expression]:
-    """Thrust magnitude [N] and propellant mass flow [kg/s] (zero without an engine)."""
-    if model.thrust is None:
+    """Thrust magnitude [N] and propellant mass flow [kg/s] (zero without an engine).
+
+    The propulsion model is evaluated at the ambient pressure, with its time counted
+    from the ``ignition_time`` parameter; both thrust and mass flow are multiplied by
+    ``thrust_scale`` (a dispersion of the propellant flow at constant specific impulse).
+    """
+    if model.propulsion is None:
         return 0.0, 0.0
-    return model.thrust(time, conditions["pressure"])
+    thrust, mass_flow = model.propulsion.expressions(
+        throttle,
+        conditions["pressure"],
+        time=conditions["time"] - parameters["ignition_time"],
+        altitude=conditions["altitude"],
+    )
+    k = parameters["thrust_scale"]
+    return k * thrust, k * mass_flow

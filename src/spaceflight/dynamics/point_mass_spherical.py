@@ -35,32 +35,23 @@ LAYOUT = StateLayout(
 )
 
 
-def conditions(model: PointMassModel, time: Expression, x: Expression, p: Expression) -> dict:
-    """Flight conditions and geometric state of a spherical state vector ``x``.
+def conditions(model: PointMassModel, time: Expression, x: dict, p: dict) -> dict:
+    """Flight conditions and geometric state of a spherical state ``x`` (by name).
 
     Returns the dict of :func:`~spaceflight.dynamics.point_mass_model.flight_conditions`
     plus ``time``, ``radius``, ``longitude``, ``latitude``, ``flight_path_angle``,
     ``heading``, ``mass`` (SI, rad).
     """
-    c = flight_conditions(model, x[0], x[2], x[3], p)
-    c.update(
-        time=time,
-        radius=x[0],
-        longitude=x[1],
-        latitude=x[2],
-        flight_path_angle=x[4],
-        heading=x[5],
-        mass=x[6],
-    )
+    c = flight_conditions(model, x["radius"], x["latitude"], x["speed"], p)
+    c.update(time=time, **{n: x[n] for n in LAYOUT.names if n != "speed"})
     return c
 
 
 def derivative(
     model: PointMassModel,
     cond: dict[str, Expression],
-    angle_of_attack: Expression,
-    bank_angle: Expression,
-    p: Expression,
+    controls: dict[str, Expression],
+    p: dict[str, Expression],
 ) -> tuple[Expression, dict[str, Expression]]:
     """State derivative of the spherical point-mass equations.
 
@@ -98,10 +89,10 @@ def derivative(
     model : PointMassModel
     cond : dict
         Output of :func:`conditions`.
-    angle_of_attack, bank_angle : SX
-        Controls, [rad].
-    p : SX
-        Model parameters (``PARAMETER_NAMES``).
+    controls : dict of SX
+        ``angle_of_attack`` and ``bank_angle`` [rad], ``throttle`` [-].
+    p : dict of SX
+        Model parameters by name (``PARAMETERS``).
 
     Returns
     -------
@@ -120,8 +111,9 @@ def derivative(
     gam, chi, m = cond["flight_path_angle"], cond["heading"], cond["mass"]
     om = model.rotation_rate
     g_r, g_n = model.gravity.spherical_components(r, lat)
+    angle_of_attack, bank_angle = controls["angle_of_attack"], controls["bank_angle"]
     aero = aerodynamic_forces(model, cond, angle_of_attack, p)
-    thrust, mass_flow = propulsive_force(model, cond["time"], cond)
+    thrust, mass_flow = propulsive_force(model, cond, controls["throttle"], p)
 
     sg, cg = ca.sin(gam), ca.cos(gam)
     sc, cc = ca.sin(chi), ca.cos(chi)

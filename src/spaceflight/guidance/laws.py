@@ -1,20 +1,27 @@
-"""Open-loop guidance laws for point-mass flight: angle of attack and bank angle.
+"""Open-loop guidance laws for point-mass flight: angle of attack, bank angle, constants.
 
-Each law maps the flight conditions (a dict of CasADi expressions: ``time``, ``mach``,
-``speed``, ``specific_energy``, ...) and its own named parameters to a command. Laws
-declare their tunable parameters (:meth:`parameters`) so that the targeting NLP can
-free them; the simulator passes their nominal values in the parameter vector.
+Each law is a :class:`~spaceflight.guidance.base.Law`: it maps the flight conditions (a
+dict of CasADi expressions: ``time``, ``mach``, ``speed``, ``specific_energy``, ...) and
+its own named parameters to commands, and declares those parameters
+(:meth:`parameter_layout`: unit, bounds, scale, nominal value) by their key path relative
+to its case-file section, so targeting and dispersions can free any of them.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, Literal
 
 import casadi as ca
 import numpy as np
 
+from spaceflight.dynamics.layout import Layout, Variable
+from spaceflight.guidance.base import LawEvent
+
 Expression = Any
+_DEG = math.pi / 180.0
 
 
 @dataclass(frozen=True)
@@ -45,6 +52,8 @@ class MachSchedule:
     angle_of_attack: tuple[float, ...]
     offset: float = 0.0
     scale: float = 1.0
+    key: str = "guidance.angle_of_attack"
+    controls: tuple[str, ...] = ("angle_of_attack",)
 
     def __post_init__(self) -> None:
         m = np.asarray(self.mach, dtype=float)
@@ -58,69 +67,33 @@ class MachSchedule:
                 f"angle-of-attack schedule: Mach values must be strictly increasing, got {list(m)}"
             )
 
-    def parameters(self) -> dict[str, float]:
-        """Tunable parameters and their nominal values: the offset, the scale, and each
-        table value ``aoa_node_<i>`` [rad] (so a case may free any node of the table)."""
-        nodes = {f"aoa_node_{i}": a for i, a in enumerate(self.angle_of_attack)}
-        return {"aoa_offset": self.offset, "aoa_scale": self.scale} | nodes
+    def parameter_layout(self) -> Layout:
+        """Tunable parameters: ``offset`` [rad] (bounds +-10 deg), ``scale`` [-]
+        (0.7-1.3) and each table value ``angle_of_attack[i]`` [rad] (0-45 deg), so a case
+        may free any node of the table."""
+        nodes = [
+            Variable(f"angle_of_attack[{i}]", "rad", 5 * _DEG, 0.0, 45 * _DEG, a)
+            for i, a in enumerate(self.angle_of_attack)
+        ]
+        return Layout(
+            [
+                Variable("offset", "rad", 2 * _DEG, -10 * _DEG, 10 * _DEG, self.offset),
+                Variable("scale", "1", 0.05, 0.7, 1.3, self.scale),
+                *nodes,
+            ]
+        )
 
-    def command(self, cond: dict[str, Expression], g: dict[str, Expression]) -> Expression:
+    def command(
+        self, cond: Mapping[str, Expression], g: Mapping[str, Expression]
+    ) -> dict[str, Expression]:
         """Angle-of-attack command, [rad] (piecewise linear in Mach between the nodes)."""
         mach = ca.fmin(ca.fmax(cond["mach"], self.mach[0]), self.mach[-1])
-        nodes = ca.vertcat(*[g[f"aoa_node_{i}"] for i in range(len(self.mach))])
-        return g["aoa_scale"] * ca.pw_lin(mach, ca.DM(list(self.mach)), nodes) + g["aoa_offset"]
+        nodes = ca.vertcat(*[g[f"angle_of_attack[{i}]"] for i in range(len(self.mach))])
+        alpha = g["scale"] * ca.pw_lin(mach, ca.DM(list(self.mach)), nodes) + g["offset"]
+        return {"angle_of_attack": alpha}
 
 
 BankVariable = Literal["time", "speed", "specific_energy"]
-
-
-@dataclass(frozen=True)
-class BankLaw:
-    """Bank angle constant, or linear between two values in time, speed or energy.
-
-    .. math::
-
-        \\sigma = s\\,[\\sigma_0 + (\\sigma_1 - \\sigma_0)\\,
-        \\mathrm{clip}((x - x_0)/(x_1 - x_0), 0, 1)]
-
-    where :math:`x` is the declared variable and :math:`s = \\pm 1` the reversal sign.
-    A constant law has :math:`\\sigma_0 = \\sigma_1`.
-
-    Parameters
-    ----------
-    start_value, end_value : float
-        :math:`\\sigma_0, \\sigma_1`, [rad].
-    variable : {"time", "speed", "specific_energy"}
-        The independent variable :math:`x` ([s], [m/s] or [J/kg]).
-    start, end : float
-        :math:`x_0, x_1` in the variable's SI unit; ``end`` must differ from ``start``.
-    """
-
-    start_value: float
-    end_value: float
-    variable: BankVariable = "time"
-    start: float = 0.0
-    end: float = 1.0
-
-    def __post_init__(self) -> None:
-        if self.variable not in ("time", "speed", "specific_energy"):
-            raise ValueError(
-                f"bank law variable {self.variable!r}: allowed 'time', 'speed', 'specific_energy'"
-            )
-        if self.end == self.start:
-            raise ValueError(
-                f"bank law: start and end of {self.variable} must differ, both {self.start}"
-            )
-
-    def parameters(self) -> dict[str, float]:
-        """Tunable parameters and their nominal values (the reversal sign is separate)."""
-        return {"bank_start": self.start_value, "bank_end": self.end_value}
-
-    def command(self, cond: dict[str, Expression], g: dict[str, Expression]) -> Expression:
-        """Bank-angle command, [rad] (positive: lift to the right of the velocity)."""
-        x = cond[self.variable]
-        frac = ca.fmin(ca.fmax((x - self.start) / (self.end - self.start), 0.0), 1.0)
-        return g["bank_sign"] * (g["bank_start"] + (g["bank_end"] - g["bank_start"]) * frac)
 
 
 @dataclass(frozen=True)
@@ -152,7 +125,7 @@ class BankReversal:
                 "bank reversal: give either a heading or a target latitude and longitude"
             )
 
-    def reference_heading(self, cond: dict[str, Expression]) -> Expression:
+    def reference_heading(self, cond: Mapping[str, Expression]) -> Expression:
         """Reference heading, [rad]: fixed, or the initial great-circle course to the
         target (Vallado 2013, eq. 11-?; any spherical-trigonometry text)."""
         if self.heading is not None:
@@ -164,8 +137,123 @@ class BankReversal:
             ca.cos(lat) * ca.sin(lat_t) - ca.sin(lat) * ca.cos(lat_t) * ca.cos(dlon),
         )
 
-    def event(self, cond: dict[str, Expression], g: dict[str, Expression]) -> Expression:
+    def event(self, cond: Mapping[str, Expression], bank_sign: Expression) -> Expression:
         """Reversal event function (flip the bank sign when it falls through zero)."""
         err = cond["heading"] - self.reference_heading(cond)
         err = ca.atan2(ca.sin(err), ca.cos(err))
-        return self.deadband - g["bank_sign"] * err
+        return self.deadband - bank_sign * err
+
+
+@dataclass(frozen=True)
+class BankLaw:
+    """Bank angle constant, or linear between two values in time, speed or energy.
+
+    .. math::
+
+        \\sigma = s\\,[\\sigma_0 + (\\sigma_1 - \\sigma_0)\\,
+        \\mathrm{clip}((x - x_0)/(x_1 - x_0), 0, 1)]
+
+    where :math:`x` is the declared variable and :math:`s = \\pm 1` the reversal sign,
+    a discrete mode (``bank_sign``, initially +1) flipped by the optional
+    :class:`BankReversal` event. A constant law has :math:`\\sigma_0 = \\sigma_1`.
+
+    Parameters
+    ----------
+    start_value, end_value : float
+        :math:`\\sigma_0, \\sigma_1`, [rad].
+    variable : {"time", "speed", "specific_energy"}
+        The independent variable :math:`x` ([s], [m/s] or [J/kg]).
+    start, end : float
+        :math:`x_0, x_1` in the variable's SI unit; ``end`` must differ from ``start``.
+    reversal : BankReversal, optional
+        Reversal logic; without it the sign stays +1.
+    """
+
+    start_value: float
+    end_value: float
+    variable: BankVariable = "time"
+    start: float = 0.0
+    end: float = 1.0
+    reversal: BankReversal | None = None
+    key: str = "guidance.bank"
+    controls: tuple[str, ...] = ("bank_angle",)
+
+    def __post_init__(self) -> None:
+        if self.variable not in ("time", "speed", "specific_energy"):
+            raise ValueError(
+                f"bank law variable {self.variable!r}: allowed 'time', 'speed', 'specific_energy'"
+            )
+        if self.end == self.start:
+            raise ValueError(
+                f"bank law: start and end of {self.variable} must differ, both {self.start}"
+            )
+
+    @property
+    def modes(self) -> dict[str, float]:
+        """The discrete mode ``bank_sign`` (+1 or -1) and its initial value."""
+        return {"bank_sign": 1.0}
+
+    def parameter_layout(self) -> Layout:
+        """Tunable parameters ``start_value`` and ``end_value`` [rad], bounds 0-110 deg."""
+        return Layout(
+            Variable(name, "rad", 10 * _DEG, 0.0, 110 * _DEG, value)
+            for name, value in (("start_value", self.start_value), ("end_value", self.end_value))
+        )
+
+    def command(
+        self, cond: Mapping[str, Expression], g: Mapping[str, Expression]
+    ) -> dict[str, Expression]:
+        """Bank-angle command, [rad] (positive: lift to the right of the velocity)."""
+        x = cond[self.variable]
+        frac = ca.fmin(ca.fmax((x - self.start) / (self.end - self.start), 0.0), 1.0)
+        value = g["start_value"] + (g["end_value"] - g["start_value"]) * frac
+        return {"bank_angle": cond["bank_sign"] * value}
+
+    def events(self, cond: Mapping[str, Expression], g: Mapping[str, Expression]) -> list[LawEvent]:
+        """The bank-reversal event, when the law has a :class:`BankReversal`."""
+        if self.reversal is None:
+            return []
+        return [
+            LawEvent("bank_reversal", self.reversal.event(cond, cond["bank_sign"]), "bank_sign")
+        ]
+
+
+@dataclass(frozen=True)
+class ConstantCommand:
+    """Constant commands, each a tunable parameter: ``u_i = c_i``.
+
+    Used for a fixed angle of attack (a rocket flying a zero-lift gravity turn), a fixed
+    bank angle or a throttle setting.
+
+    Parameters
+    ----------
+    key : str
+        Case-file key of the section (``guidance.throttle``).
+    values : mapping of str to float
+        Control name -> value (SI).
+    units : mapping of str to str, optional
+        Control name -> SI unit (``"rad"``, ``"1"``); default ``"1"``.
+    """
+
+    key: str
+    values: tuple[tuple[str, float], ...]
+    units: tuple[tuple[str, str], ...] = ()
+
+    @property
+    def controls(self) -> tuple[str, ...]:
+        """The controls set."""
+        return tuple(name for name, _ in self.values)
+
+    def parameter_layout(self) -> Layout:
+        """One parameter per control, named after it, nominal its value."""
+        units = dict(self.units)
+        return Layout(
+            Variable(name, units.get(name, "1"), max(abs(value), 1e-3), nominal=value)
+            for name, value in self.values
+        )
+
+    def command(
+        self, cond: Mapping[str, Expression], g: Mapping[str, Expression]
+    ) -> dict[str, Expression]:
+        """``{control: c}``."""
+        return {name: g[name] for name in self.controls}

@@ -217,28 +217,52 @@ class SimulationSpec(CaseModel):
     output_step: Time = 1.0
 
 
+#: Short names accepted in ``targeting.free`` for the key paths they stand for.
+TARGETING_ALIASES: dict[str, str] = {
+    "bank_start": "guidance.bank.start_value",
+    "bank_end": "guidance.bank.end_value",
+    "aoa_offset": "guidance.angle_of_attack.offset",
+    "aoa_scale": "guidance.angle_of_attack.scale",
+}
+
+
 class TargetingSpec(CaseModel):
     """What ``spaceflight target`` may adjust and what it must meet.
 
-    ``free`` names guidance parameters: ``bank_start``, ``bank_end`` [rad],
-    ``aoa_offset`` [rad], ``aoa_scale`` [-] and ``aoa_node_<i>`` (the i-th value of the
-    angle-of-attack table, [rad]). ``lower`` and ``upper`` give bounds per free
-    parameter in SI (radians for angles); defaults are documented in
-    :mod:`spaceflight.optimize.targeting`.
+    ``free`` names declared parameters by their key path in the case file:
+    ``guidance.bank.start_value``, ``guidance.bank.end_value`` [rad],
+    ``guidance.angle_of_attack.offset`` [rad], ``guidance.angle_of_attack.scale`` [-],
+    ``guidance.angle_of_attack.angle_of_attack[i]`` (the i-th table value, [rad]), or
+    any other parameter a law of the case declares. The short names ``bank_start``,
+    ``bank_end``, ``aoa_offset``, ``aoa_scale`` and ``aoa_node_<i>`` are accepted for
+    them. ``lower`` and ``upper`` give bounds per free parameter in SI (radians for
+    angles); by default each parameter's declared bounds apply.
     """
 
-    free: list[str] = ["bank_start", "bank_end"]
+    free: list[str] = ["guidance.bank.start_value", "guidance.bank.end_value"]
     lower: list[float] | None = None
     upper: list[float] | None = None
 
-    @model_validator(mode="after")
-    def _names(self) -> TargetingSpec:
-        allowed = {"bank_start", "bank_end", "aoa_offset", "aoa_scale"}
-        for name in self.free:
-            if name not in allowed and not re.fullmatch(r"aoa_node_\d+", name):
+    @field_validator("free")
+    @classmethod
+    def _key_paths(cls, free: list[str]) -> list[str]:
+        out = []
+        for name in free:
+            node = re.fullmatch(r"aoa_node_(\d+)", name)
+            if node:
+                name = f"guidance.angle_of_attack.angle_of_attack[{node.group(1)}]"
+            name = TARGETING_ALIASES.get(name, name)
+            if not re.fullmatch(r"[a-z_]+(\.[a-z_]+)+(\[\d+\])?", name):
                 raise ValueError(
-                    f"free parameter {name!r}: allowed {sorted(allowed)} or 'aoa_node_<i>'"
+                    f"free parameter {name!r}: give a key path such as "
+                    f"'guidance.bank.start_value' or one of {sorted(TARGETING_ALIASES)} "
+                    "or 'aoa_node_<i>'"
                 )
+            out.append(name)
+        return out
+
+    @model_validator(mode="after")
+    def _bounds(self) -> TargetingSpec:
         for bound in ("lower", "upper"):
             values = getattr(self, bound)
             if values is not None and len(values) != len(self.free):

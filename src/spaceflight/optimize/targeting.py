@@ -27,45 +27,22 @@ from spaceflight.mission.initial_state import initial_state
 from spaceflight.mission.point_mass import PointMassCase
 from spaceflight.simulate.integrators import IntegratorSettings, step_function
 from spaceflight.simulate.point_mass import run_point_mass_case
-from spaceflight.simulate.point_mass_build import OUTPUT_NAMES, build_system
+from spaceflight.simulate.point_mass_build import build_system
 from spaceflight.simulate.result import Result
 
-#: default bounds of the free parameters, SI (rad or -); ``aoa_node`` is any table node
-DEFAULT_BOUNDS: dict[str, tuple[float, float]] = {
-    "bank_start": (0.0, math.radians(110.0)),
-    "bank_end": (0.0, math.radians(110.0)),
-    "aoa_offset": (math.radians(-10.0), math.radians(10.0)),
-    "aoa_scale": (0.7, 1.3),
-    "aoa_node": (0.0, math.radians(45.0)),
-}
-#: scale of each parameter in the objective (one "unit" of change)
-_SCALE = {
-    "bank_start": math.radians(10.0),
-    "bank_end": math.radians(10.0),
-    "aoa_offset": math.radians(2.0),
-    "aoa_scale": 0.05,
-    "aoa_node": math.radians(5.0),
-}
 
+def case_key(name: str) -> tuple[tuple[str, ...], int | None]:
+    """Where a free parameter lives in the case file: its key path and list index.
 
-def _kind(name: str) -> str:
-    return "aoa_node" if name.startswith("aoa_node_") else name
-
-
-def case_key(name: str) -> tuple[tuple[str, ...], int | None, str]:
-    """Where a free parameter lives in the case file: key path, list index, unit."""
-    if name.startswith("aoa_node_"):
-        return (
-            ("guidance", "angle_of_attack", "angle_of_attack"),
-            int(name.rsplit("_", 1)[1]),
-            "deg",
-        )
-    return {
-        "bank_start": (("guidance", "bank", "start_value"), None, "deg"),
-        "bank_end": (("guidance", "bank", "end_value"), None, "deg"),
-        "aoa_offset": (("guidance", "angle_of_attack", "offset"), None, "deg"),
-        "aoa_scale": (("guidance", "angle_of_attack", "scale"), None, ""),
-    }[name]
+    ``"guidance.angle_of_attack.angle_of_attack[3]"`` -> ``(("guidance",
+    "angle_of_attack", "angle_of_attack"), 3)``.
+    """
+    keys = name.split(".")
+    last, index = keys[-1], None
+    if last.endswith("]") and "[" in last:
+        last, _, rest = last.partition("[")
+        index = int(rest[:-1])
+    return (*keys[:-1], last), index
 
 
 _CONSTRAINT_COLUMNS = {
@@ -114,7 +91,7 @@ class TargetingResult:
 def _with_parameters(case: PointMassCase, values: dict[str, float]) -> PointMassCase:
     d = case.model_dump()
     for name, value in values.items():
-        keys, index, _ = case_key(name)
+        keys, index = case_key(name)
         node = d
         for k in keys[:-1]:
             node = node[k]
@@ -127,10 +104,13 @@ def _with_parameters(case: PointMassCase, values: dict[str, float]) -> PointMass
     return PointMassCase.model_validate(d)
 
 
-def _raw_with_parameters(raw: dict[str, Any], values: dict[str, float]) -> dict[str, Any]:
+def _raw_with_parameters(
+    raw: dict[str, Any], values: dict[str, float], units: dict[str, str]
+) -> dict[str, Any]:
     out = copy.deepcopy(raw)
     for name, value in values.items():
-        keys, index, unit = case_key(name)
+        keys, index = case_key(name)
+        unit = "deg" if units[name] == "rad" else ""
         node = out
         for k in keys[:-1]:
             node = node.setdefault(k, {})
@@ -195,7 +175,11 @@ def target_case(
     Program. 106 (2006) 25-57 (IPOPT).
     """
     spec = case.targeting
-    free = list(spec.free) if spec is not None else ["bank_start", "bank_end"]
+    free = (
+        list(spec.free)
+        if spec is not None
+        else ["guidance.bank.start_value", "guidance.bank.end_value"]
+    )
     if case.events.target_altitude is None or case.events.target_mach is None:
         raise ValueError("targeting needs events.target_altitude and events.target_mach")
     base = _with_parameters(case, {})
@@ -208,22 +192,18 @@ def target_case(
     x0 = initial_state(base, system.model).state_vector(base.simulation.formulation)
     p_nominal = system.nominal_parameters()
     names = system.parameter_names
-    unknown = [n for n in free if n not in names]
+    declared = system.parameters
+    unknown = [n for n in free if n not in declared]
     if unknown:
         raise ValueError(
-            f"targeting.free names {unknown}; this case's parameters are {list(names)}"
+            f"targeting.free names {unknown}; this case's parameters are {list(declared.names)}"
         )
     index = [names.index(n) for n in free]
     p0 = p_nominal[index]
-    lower = [
-        (spec.lower[i] if spec and spec.lower else DEFAULT_BOUNDS[_kind(n)][0])
-        for i, n in enumerate(free)
-    ]
-    upper = [
-        (spec.upper[i] if spec and spec.upper else DEFAULT_BOUNDS[_kind(n)][1])
-        for i, n in enumerate(free)
-    ]
-    scale = np.array([_SCALE[_kind(n)] for n in free])
+    variables = [declared.variable(n) for n in free]
+    lower = [(spec.lower[i] if spec and spec.lower else v.lower) for i, v in enumerate(variables)]
+    upper = [(spec.upper[i] if spec and spec.upper else v.upper) for i, v in enumerate(variables)]
+    scale = np.array([v.scale for v in variables])
 
     n_steps = max(50, int(math.ceil(t_f0 / node_step)))
     step = step_function(fns.rhs, IntegratorSettings(method="rk4"))
@@ -239,7 +219,7 @@ def target_case(
     x_nodes = records[1 : 1 + nx, :]
     y_nodes = fns.outputs.map(n_steps)(t_nodes, x_nodes, ca.repmat(p_sym, 1, n_steps))
     y_final = y_nodes[:, -1]
-    col = {n: i for i, n in enumerate(OUTPUT_NAMES)}
+    col = {n: i for i, n in enumerate(fns.output_names)}
     g = [
         (y_final[col["altitude_m"]] - case.events.target_altitude) / 1000.0,
         y_final[col["mach"]] - case.events.target_mach,
@@ -309,7 +289,9 @@ def target_case(
             "final_time_s": float(w_opt[-1]),
         },
         result=result,
-        targeted_raw=None if raw is None else _raw_with_parameters(raw, values),
+        targeted_raw=None
+        if raw is None
+        else _raw_with_parameters(raw, values, {v.name: v.unit for v in variables}),
         iterations=int(stats.get("iter_count", 0)),
         solve_time_s=solve_time,
         status=str(stats.get("return_status", "")),

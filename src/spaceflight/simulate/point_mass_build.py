@@ -9,47 +9,28 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
-import casadi as ca
 import numpy as np
 
-from spaceflight.dynamics import point_mass_cartesian, point_mass_spherical
-from spaceflight.dynamics.point_mass_model import PARAMETER_NAMES, PointMassModel
+from spaceflight.dynamics import point_mass_spherical
+from spaceflight.dynamics.layout import Layout
+from spaceflight.dynamics.point_mass import OUTPUT_NAMES as POINT_MASS_OUTPUTS
+from spaceflight.dynamics.point_mass import PointMassDynamics
+from spaceflight.dynamics.point_mass_model import PointMassModel
 from spaceflight.environment import gravity as gravity_models
 from spaceflight.environment import shapes
+from spaceflight.guidance.base import Law
 from spaceflight.guidance.laws import BankLaw, BankReversal, MachSchedule
 from spaceflight.mission.point_mass import PointMassCase
+from spaceflight.simulate.closed_loop import ClosedLoop, close_loop
 from spaceflight.simulate.engine import OdeSystem
 from spaceflight.simulate.events import EventSpec
 from spaceflight.vehicle import heating
 from spaceflight.vehicle.hermes import hermes_aero_table
 
-G0 = 9.80665  # standard gravity, [m/s^2] (CGPM 1901)
-
-
-OUTPUT_NAMES: tuple[str, ...] = (
-    "time_s",
-    "altitude_m",
-    "latitude_deg",
-    "longitude_deg",
-    "velocity_mps",
-    "mach",
-    "flight_path_angle_deg",
-    "heading_deg",
-    "angle_of_attack_deg",
-    "bank_angle_deg",
-    "lift_N",
-    "drag_N",
-    "dynamic_pressure_Pa",
-    "heat_flux_W_m2",
-    "load_factor_g",
-    "mass_kg",
-    "density_kg_m3",
-    "specific_energy_J_kg",
-    "lift_coefficient",
-    "drag_coefficient",
-    "radius_m",
-)
+#: The trajectory columns of a point-mass run (DESIGN.md contract plus extras).
+OUTPUT_NAMES = POINT_MASS_OUTPUTS
 
 
 def _environment(case: PointMassCase) -> tuple[shapes.Spheroid, gravity_models.GravityField]:
@@ -118,156 +99,136 @@ def build_model(case: PointMassCase) -> PointMassModel:
 
 @dataclass(frozen=True)
 class PointMassSystem:
-    """Everything needed to simulate, batch or optimise one point-mass case."""
+    """Everything needed to simulate, batch or optimise one point-mass case (one phase).
+
+    Attributes
+    ----------
+    case : PointMassCase
+    model : PointMassModel
+    laws : tuple of Law
+        Angle-of-attack schedule, bank law (with its reversals), constant commands.
+    """
 
     case: PointMassCase
     model: PointMassModel
-    schedule: MachSchedule
-    bank: BankLaw
-    reversal: BankReversal | None
+    laws: tuple[Law, ...]
+
+    @property
+    def dynamics(self) -> PointMassDynamics:
+        """The controlled equations of motion in the case's formulation."""
+        return PointMassDynamics(self.model, self.case.simulation.formulation)
 
     @property
     def formulation(self):
         """The equations-of-motion module (spherical or Cartesian)."""
-        if self.case.simulation.formulation == "cartesian":
-            return point_mass_cartesian
-        return point_mass_spherical
+        return self.dynamics.equations
 
-    def _nominal(self) -> dict[str, float]:
-        values = {n: 1.0 for n in PARAMETER_NAMES}
-        values |= self.schedule.parameters() | self.bank.parameters()
-        values["bank_sign"] = 1.0
-        return values
+    def _law(self, kind: type) -> Any:
+        return next((law for law in self.laws if isinstance(law, kind)), None)
+
+    @property
+    def schedule(self) -> MachSchedule | None:
+        """The angle-of-attack schedule, if the case has one."""
+        return self._law(MachSchedule)
+
+    @property
+    def bank(self) -> BankLaw | None:
+        """The bank law, if the case has one."""
+        return self._law(BankLaw)
+
+    @property
+    def reversal(self) -> BankReversal | None:
+        """The bank law's reversal logic, if any."""
+        return None if self.bank is None else self.bank.reversal
+
+    @cached_property
+    def closed_loop(self) -> ClosedLoop:
+        """Dynamics, laws and the phase's events composed for the engine."""
+        return close_loop(self.dynamics, self.laws, self._events, name="point_mass")
+
+    @property
+    def functions(self) -> OdeSystem:
+        """The closed-loop right-hand side, events and outputs as CasADi Functions."""
+        return self.closed_loop.system
+
+    @property
+    def parameters(self) -> Layout:
+        """The continuous parameters: model factors, then the laws' key paths."""
+        return self.closed_loop.parameters
 
     @property
     def parameter_names(self) -> tuple[str, ...]:
-        """Names of the parameter vector ``p``: the model's dispersion factors
-        (``PARAMETER_NAMES``), the guidance laws' tunable parameters and ``bank_sign``."""
-        return tuple(self._nominal())
+        """Names of the engine's parameter vector: :attr:`parameters`, then the modes."""
+        return self.closed_loop.vector_layout.names
 
-    def nominal_parameters(self) -> np.ndarray:
-        """Parameter vector in :attr:`parameter_names` order, nominal values."""
-        return np.array(list(self._nominal().values()))
+    def nominal_parameters(self, values: dict[str, float] | None = None) -> np.ndarray:
+        """Parameter vector in :attr:`parameter_names` order, nominal values, with
+        ``values`` (key path -> SI) substituted."""
+        return self.closed_loop.nominal_vector(values)
 
-    def _symbolic(self):
-        t = ca.SX.sym("t")
-        x = ca.SX.sym("x", self.formulation.LAYOUT.size)
-        names = self.parameter_names
-        p = ca.SX.sym("p", len(names))
-        g = {n: p[i] for i, n in enumerate(names)}
-        cond = self.formulation.conditions(self.model, t, x, p)
-        alpha = self.schedule.command(cond, g)
-        bank = self.bank.command(cond, g)
-        xdot, forces = self.formulation.derivative(self.model, cond, alpha, bank, p)
-        return t, x, p, g, cond, alpha, bank, xdot, forces
-
-    @cached_property
-    def functions(self) -> OdeSystem:
-        """The closed-loop right-hand side, events and outputs as CasADi Functions."""
-        t, x, p, g, cond, alpha, bank, xdot, forces = self._symbolic()
-        rad = 180.0 / np.pi
-        heat = self.model.heat_flux(cond["density"], cond["speed"])
-        aero_force = ca.sqrt(forces["lift"] ** 2 + forces["drag"] ** 2) + forces["thrust"]
-        lon = ca.atan2(ca.sin(cond["longitude"]), ca.cos(cond["longitude"]))
-        outputs = ca.vertcat(
-            t,
-            cond["altitude"],
-            cond["latitude"] * rad,
-            lon * rad,
-            cond["speed"],
-            cond["mach"],
-            cond["flight_path_angle"] * rad,
-            ca.atan2(ca.sin(cond["heading"]), ca.cos(cond["heading"])) * rad,
-            alpha * rad,
-            bank * rad,
-            forces["lift"],
-            forces["drag"],
-            cond["dynamic_pressure"],
-            heat,
-            aero_force / (cond["mass"] * G0),
-            cond["mass"],
-            cond["density"],
-            cond["specific_energy"],
-            forces["lift_coefficient"],
-            forces["drag_coefficient"],
-            cond["radius"],
-        )
-        specs, exprs = self._events(cond, g)
-        args = [t, x, p]
-        return OdeSystem(
-            rhs=ca.Function("rhs", args, [xdot], ["t", "x", "p"], ["xdot"]),
-            events=ca.Function("events", args, [ca.vertcat(*exprs)], ["t", "x", "p"], ["e"]),
-            outputs=ca.Function("outputs", args, [outputs], ["t", "x", "p"], ["y"]),
-            output_names=OUTPUT_NAMES,
-            event_specs=tuple(specs),
-        )
-
-    def _events(self, cond, g) -> tuple[list[EventSpec], list]:
+    def _events(self, c: dict[str, Any]) -> list[tuple[EventSpec, Any]]:
         ev = self.case.events
-        specs: list[EventSpec] = []
-        exprs: list = []
+        out: list[tuple[EventSpec, Any]] = []
         if ev.target_altitude is not None:
-            specs.append(EventSpec("target_reached", -1, "stop"))
-            exprs.append(cond["altitude"] - ev.target_altitude)
+            out.append(
+                (EventSpec("target_reached", -1, "stop"), c["altitude"] - ev.target_altitude)
+            )
         if ev.target_mach is not None:
-            specs.append(EventSpec("target_mach_reached", -1, "record"))
-            exprs.append(cond["mach"] - ev.target_mach)
-        specs.append(EventSpec("impact", -1, "stop"))
-        exprs.append(cond["altitude"] - ev.impact_altitude)
+            out.append((EventSpec("target_mach_reached", -1, "record"), c["mach"] - ev.target_mach))
+        out.append((EventSpec("impact", -1, "stop"), c["altitude"] - ev.impact_altitude))
         interface = getattr(self.case.initial, "interface_altitude", None)
         if ev.skip_out and interface is not None:
             action = "stop" if ev.stop_at_skip_out else "record"
-            specs.append(EventSpec("skip_out", +1, action, arm_margin=1000.0))
-            exprs.append(cond["altitude"] - interface)
-        if self.reversal is not None:
-            specs.append(
-                EventSpec(
-                    "bank_reversal", -1, "flip", flip_index=self.parameter_names.index("bank_sign")
-                )
+            out.append(
+                (EventSpec("skip_out", +1, action, arm_margin=1000.0), c["altitude"] - interface)
             )
-            exprs.append(self.reversal.event(cond, g))
         if self.case.simulation.formulation == "spherical":
-            specs.append(
-                EventSpec(
-                    "singular_state",
-                    -1,
-                    "failure",
-                    message="the spherical state is singular (over a pole or in vertical flight: "
-                    "heading undefined); use simulation.formulation = 'cartesian'",
-                )
-            )
-            exprs.append(point_mass_spherical.singularity_margin(cond))
-            specs.append(
-                EventSpec(
-                    "zero_speed",
-                    -1,
-                    "failure",
-                    message="the Earth-relative speed is zero: the spherical state's flight-path "
-                    "angle and heading are undefined; use simulation.formulation = 'cartesian'",
-                )
-            )
-            exprs.append(cond["speed"] - 1e-3)
-        if self.case.vehicle.aero_out_of_range == "error":
-            aero = self.model.aero
-            alpha = self.schedule.command(cond, g)
-            for name, e in zip(
-                aero.limit_names(), aero.limit_expressions(cond["mach"], alpha), strict=True
-            ):
-                specs.append(
+            out.append(
+                (
                     EventSpec(
-                        "aero_table_limit",
+                        "singular_state",
                         -1,
                         "failure",
-                        message="aerodynamic table extrapolation beyond its declared limit "
-                        f"({name})",
-                    )
+                        message="the spherical state is singular (over a pole or in vertical "
+                        "flight: heading undefined); use simulation.formulation = 'cartesian'",
+                    ),
+                    point_mass_spherical.singularity_margin(c),
                 )
-                exprs.append(e)
-        return specs, exprs
+            )
+            out.append(
+                (
+                    EventSpec(
+                        "zero_speed",
+                        -1,
+                        "failure",
+                        message="the Earth-relative speed is zero: the spherical state's "
+                        "flight-path angle and heading are undefined; use "
+                        "simulation.formulation = 'cartesian'",
+                    ),
+                    c["speed"] - 1e-3,
+                )
+            )
+        aero = self.model.aero
+        if getattr(aero, "out_of_range", "clamp") == "error" or (
+            self.case.vehicle.aero_out_of_range == "error"
+        ):
+            for name, e in zip(
+                aero.limit_names(),
+                aero.limit_expressions(c["mach"], c["angle_of_attack"]),
+                strict=True,
+            ):
+                spec = EventSpec(
+                    "aero_table_limit",
+                    -1,
+                    "failure",
+                    message=f"aerodynamic table extrapolation beyond its declared limit ({name})",
+                )
+                out.append((spec, e))
+        return out
 
 
-def build_system(case: PointMassCase) -> PointMassSystem:
-    """Case -> models and guidance laws (no evaluation happens here)."""
+def build_laws(case: PointMassCase) -> tuple[Law, ...]:
+    """The guidance laws a point-mass case declares (its ``[guidance]`` section)."""
     gd = case.guidance
     aoa = gd.angle_of_attack
     schedule = MachSchedule(tuple(aoa.mach), tuple(aoa.angle_of_attack), aoa.offset, aoa.scale)
@@ -276,7 +237,6 @@ def build_system(case: PointMassCase) -> PointMassSystem:
     start, end = b.bounds()
     if end_value == b.start_value and (end is None or start == end):
         start, end = 0.0, 1.0
-    bank = BankLaw(b.start_value, end_value, b.variable, start, end)
     reversal = None
     if b.reversal_deadband is not None:
         reversal = BankReversal(
@@ -285,4 +245,10 @@ def build_system(case: PointMassCase) -> PointMassSystem:
             b.reversal_target_latitude,
             b.reversal_target_longitude,
         )
-    return PointMassSystem(case, build_model(case), schedule, bank, reversal)
+    bank = BankLaw(b.start_value, end_value, b.variable, start, end, reversal)
+    return (schedule, bank)
+
+
+def build_system(case: PointMassCase) -> PointMassSystem:
+    """Case -> models and guidance laws (no evaluation happens here)."""
+    return PointMassSystem(case, build_model(case), build_laws(case))
