@@ -7,6 +7,9 @@
    crosses the x-z plane perpendicularly (:math:`\\dot x = \\dot z = 0` at
    :math:`y = 0`) after half a period; the symmetry of the CR3BP under
    :math:`(y, t) \\to (-y, -t)` then closes the orbit.
+   Every propagation runs on the simulation engine with DOP853 (rtol 1e-13, atol 1e-14,
+   canonical units; :mod:`spaceflight.simulate.cr3bp`), the y = 0 crossing being an
+   engine event with its direction.
 3. Monodromy matrix :math:`M = \\Phi(T)`; its non-trivial eigenvalue pairs
    :math:`(\\lambda, 1/\\lambda)` give the stability indices
    :math:`\\nu = \\tfrac12(\\lambda + 1/\\lambda)` (Howell 1984, eq. 14); :math:`|\\nu| > 1`
@@ -29,7 +32,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Literal
 
 import casadi as ca
 import numpy as np
@@ -42,7 +45,6 @@ from spaceflight.simulate.cr3bp import (
     DAY_S,
     propagate_cr3bp,
     propagate_cr3bp_with_stm,
-    relative_state_table,
 )
 from spaceflight.simulate.result import Result, make_summary
 
@@ -239,23 +241,28 @@ class HaloOrbit:
     closure_error: float
 
 
-def _crossing(state: npt.NDArray[np.float64], mu: float, t_max: float) -> tuple[float, Any]:
-    """Half-period crossing of y = 0 with the STM; returns (time, 42-state)."""
-    direction = -1.0 if state[4] > 0 else 1.0
+RELATIVE_TOLERANCE = 1e-13
+ABSOLUTE_TOLERANCE = 1e-14
 
-    def plane(_t: float, x: npt.NDArray[np.float64]) -> float:
-        return float(x[1])
 
-    plane.terminal = True  # type: ignore[attr-defined]
-    plane.direction = direction  # type: ignore[attr-defined]
-    sol = propagate_cr3bp_with_stm(state, mu, t_max, events=plane,
-                                   relative_tolerance=1e-13, absolute_tolerance=1e-14)
-    if not sol.t_events[0].size:
+def _crossing(state: npt.NDArray[np.float64], system: Cr3bpSystem,
+              t_max: float) -> tuple[float, npt.NDArray[np.float64]]:
+    """Half-period crossing of y = 0 with the STM (engine event); (canonical time, 42-state).
+
+    Starting on y = 0 with velocity :math:`\\dot y_0`, the half-period crossing is the
+    first one in the opposite direction (the start itself is not a crossing).
+    """
+    direction = -1 if state[4] > 0 else 1
+    run = propagate_cr3bp_with_stm(system, state, t_max, crossing_direction=direction,
+                                   relative_tolerance=RELATIVE_TOLERANCE,
+                                   absolute_tolerance=ABSOLUTE_TOLERANCE)
+    t_half = run.event_time()
+    if t_half is None:
         raise RuntimeError("halo corrector: no x-z-plane crossing found; bad first guess")
-    return float(sol.t_events[0][0]), sol.y_events[0][0]
+    return t_half, run.final_state
 
 
-def correct_halo(first_guess: npt.ArrayLike, mass_parameter: float, period_guess: float,
+def correct_halo(first_guess: npt.ArrayLike, system: Cr3bpSystem, period_guess: float,
                  tolerance: float = 1e-12,
                  max_iterations: int = 30) -> tuple[npt.NDArray[np.float64], float, int]:
     """Differential correction to a symmetric periodic orbit with :math:`z_0` fixed.
@@ -274,8 +281,8 @@ def correct_halo(first_guess: npt.ArrayLike, mass_parameter: float, period_guess
     ----------
     first_guess : array_like, shape (6,)
         ``[x0, 0, z0, 0, vy0, 0]`` (other components are zeroed), frame R, canonical.
-    mass_parameter : float
-        :math:`\\mu`, [-].
+    system : Cr3bpSystem
+        Mass parameter :math:`\\mu` and the units (the engine integrates in seconds).
     period_guess : float
         Estimated period (canonical); the crossing is sought before ``0.75 T``.
     tolerance : float
@@ -292,9 +299,9 @@ def correct_halo(first_guess: npt.ArrayLike, mass_parameter: float, period_guess
     """
     x = np.asarray(first_guess, dtype=float).copy()
     x[[1, 3, 5]] = 0.0
-    mu = float(mass_parameter)
+    mu = system.mass_parameter
     for iteration in range(1, max_iterations + 1):
-        t_half, ext = _crossing(x, mu, 0.75 * period_guess)
+        t_half, ext = _crossing(x, system, 0.75 * period_guess)
         xf = ext[:6]
         phi = ext[6:].reshape(6, 6, order="F")
         residual = np.array([xf[3], xf[5]])
@@ -345,10 +352,11 @@ def halo_orbit(system: Cr3bpSystem, max_abs_z: float, point: Literal["L1", "L2"]
     guess = max(guesses, key=lambda g: sign * g.state[2])
     start = guess.state.copy()
     start[2] = math.copysign(z_target, guess.state[2])
-    state, period, iterations = correct_halo(start, mu, guess.period, tolerance)
-    sol = propagate_cr3bp_with_stm(state, mu, period, relative_tolerance=1e-13,
-                                   absolute_tolerance=1e-14)
-    monodromy = sol.y[6:, -1].reshape(6, 6, order="F")
+    state, period, iterations = correct_halo(start, system, guess.period, tolerance)
+    run = propagate_cr3bp_with_stm(system, state, period,
+                                   relative_tolerance=RELATIVE_TOLERANCE,
+                                   absolute_tolerance=ABSOLUTE_TOLERANCE)
+    monodromy = run.final_state[6:].reshape(6, 6, order="F")
     eig = np.linalg.eigvals(monodromy)
     # the trivial pair (periodicity and energy) is the two eigenvalues nearest +1
     order = np.argsort(np.abs(eig - 1.0))
@@ -361,7 +369,7 @@ def halo_orbit(system: Cr3bpSystem, max_abs_z: float, point: Literal["L1", "L2"]
     orbit = HaloOrbit(
         initial_state=state, period=period, jacobi_constant=float(jacobi_constant(state, mu)),
         monodromy=monodromy, monodromy_eigenvalues=eig, stability_indices=(nu1, nu2),
-        iterations=iterations, closure_error=float(np.max(np.abs(sol.y[:6, -1] - state))),
+        iterations=iterations, closure_error=float(np.max(np.abs(run.final_state[:6] - state))),
     )
     return orbit, guess
 
@@ -369,9 +377,9 @@ def halo_orbit(system: Cr3bpSystem, max_abs_z: float, point: Literal["L1", "L2"]
 def run_halo_case(case: Cr3bpHaloCase) -> Result:
     """Run a ``kind = "cr3bp-halo"`` case.
 
-    Trajectory: one period sampled at ``output_step``; columns ``time_s``, ``time_days``,
-    ``x_km .. vz_mps`` relative to the libration point (frame R) and
-    ``jacobi_constant``. Summary keys: ``period_days``, ``max_abs_z_km``,
+    Trajectory: one period sampled every ``output_step`` and at its end; columns
+    ``time_s``, ``time_days``, ``x_km .. vz_mps`` relative to the libration point (frame R)
+    and ``jacobi_constant``. Summary keys: ``period_days``, ``max_abs_z_km``,
     ``jacobi_constant``, ``stability_indices``, ``monodromy_eigenvalues`` (``[[re, im],
     ...]``), ``amplitude_x_km``, ``amplitude_y_km``, ``closure_error``, ``iterations``,
     ``initial_state_km_mps`` and Richardson's first-guess ``richardson_period_days`` and
@@ -382,28 +390,23 @@ def run_halo_case(case: Cr3bpHaloCase) -> Result:
     mu = system.mass_parameter
     orbit, guess = halo_orbit(system, spec.max_abs_z, spec.libration_point, spec.family,
                               spec.tolerance)
-    step = spec.output_step / system.time_unit
-    n_out = max(int(math.ceil(orbit.period / step)), 16) + 1
-    t_eval = np.linspace(0.0, orbit.period, n_out)
-    sol = propagate_cr3bp(orbit.initial_state, mu, orbit.period, t_eval,
-                          relative_tolerance=1e-13, absolute_tolerance=1e-14)
     offset = np.concatenate([libration_point(mu, spec.libration_point), np.zeros(3)])
-    table = relative_state_table(system, sol.t, sol.y - offset[:, None])
+    run = propagate_cr3bp(system, orbit.initial_state, orbit.period, origin_x=offset[0],
+                          relative_tolerance=RELATIVE_TOLERANCE,
+                          absolute_tolerance=ABSOLUTE_TOLERANCE)
+    table = run.sample(spec.output_step)
     table.insert(1, "time_days", table["time_s"] / DAY_S)
-    table["jacobi_constant"] = jacobi_constant(sol.y.T, mu)
-    dense = propagate_cr3bp(orbit.initial_state, mu, orbit.period,
-                            np.linspace(0.0, orbit.period, 4001),
-                            relative_tolerance=1e-13, absolute_tolerance=1e-14)
-    rel = (dense.y - offset[:, None]) * system.length_unit / 1e3
+    dense = run.sample(orbit.period * system.time_unit / 4000.0)
     extra = {
         "mass_parameter": mu,
         "libration_point": spec.libration_point,
         "family": spec.family,
         "frame": "rotating frame R, origin at the libration point",
+        "integrator": "engine DOP853 (spaceflight.simulate.dop853), rtol 1e-13, atol 1e-14",
         "period_days": orbit.period * system.time_unit / DAY_S,
-        "max_abs_z_km": float(np.max(np.abs(rel[2]))),
-        "amplitude_x_km": float(np.ptp(rel[0]) / 2.0),
-        "amplitude_y_km": float(np.max(np.abs(rel[1]))),
+        "max_abs_z_km": float(dense["z_km"].abs().max()),
+        "amplitude_x_km": float(np.ptp(dense["x_km"].to_numpy()) / 2.0),
+        "amplitude_y_km": float(dense["y_km"].abs().max()),
         "jacobi_constant": orbit.jacobi_constant,
         "stability_indices": list(orbit.stability_indices),
         "monodromy_eigenvalues": [[float(e.real), float(e.imag)]

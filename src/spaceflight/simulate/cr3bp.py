@@ -1,164 +1,303 @@
-"""Propagation in the CR3BP and its linearisation, and the ``kind = "cr3bp"`` runner.
+"""Propagation in the CR3BP on the simulation engine, and the ``kind = "cr3bp"`` runner.
 
-Integrator: :func:`scipy.integrate.solve_ivp` with the 8(5,3) Dormand-Prince method
-(``DOP853``) and tight tolerances (default rtol 1e-12, atol 1e-14, canonical units);
-the right-hand side is the cached ``casadi.Function`` of
-:mod:`spaceflight.dynamics.cr3bp`. DOP853 was chosen over CVODES because SciPy's event
-location is needed for the plane crossings of the halo corrector, and because an
-explicit high-order method is efficient on this smooth, non-stiff problem.
+The equations of motion of :mod:`spaceflight.dynamics.cr3bp` (the full CR3BP, the CR3BP
+with its state-transition matrix, and the linear model about a collinear point) are
+expressed as :class:`~spaceflight.simulate.engine.OdeSystem` s and integrated by the one
+engine loop, :func:`spaceflight.simulate.engine.integrate`, with its 8th-order
+Dormand-Prince method (``IntegratorSettings(method="dop853")``,
+:mod:`spaceflight.simulate.dop853`); the plane crossings of the halo corrector are engine
+events. No SciPy integrator is involved.
 
-Output frame: the rotating frame R, origin at the libration point (columns ``x_km`` ...
-``vz_mps`` are relative to that point, not to the barycentre).
+Variables of the OdeSystems:
+
+- time ``t`` in seconds, :math:`t = T\\tau` with :math:`T = 1/n` the system's time unit
+  and :math:`\\tau` canonical time, so that the engine's event location (to 1 µs, i.e.
+  2e-13 canonical time for the Sun-(Earth+Moon) system) and its step thresholds keep their
+  meaning;
+- state in canonical units, frame R of :mod:`spaceflight.environment.cr3bp`:
+  ``[x, y, z, vx, vy, vz]`` (barycentric; relative to the libration point for the linear
+  model), followed by the 36 entries of :math:`\\Phi` (column-major) for the STM model.
+  Its equations are :math:`d\\mathbf x/dt = f(\\mathbf x, \\mu)/T` with ``f`` of
+  :mod:`spaceflight.dynamics.cr3bp` eqs. (1), (2) and (4);
+- parameters ``p = [mass_parameter, time_unit, length_unit, origin_x]`` ([-], [s], [m],
+  canonical); for the linear model the first entry is the coefficient :math:`B` instead
+  of :math:`\\mu`. ``origin_x`` is the x of the origin of the output columns (the
+  libration point).
+
+Outputs (frame R, relative to ``origin_x``): ``x_km, y_km, z_km, vx_mps, vy_mps, vz_mps``
+and, except for the linear model, ``jacobi_constant`` (canonical).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
-from typing import Any
+import math
+from dataclasses import dataclass, replace
+from functools import lru_cache
+from typing import Any, Literal
 
 import casadi as ca
 import numpy as np
 import numpy.typing as npt
 import pandas as pd
-from scipy.integrate import solve_ivp
 
 from spaceflight.dynamics.cr3bp import (
     collinear_coefficient,
-    cr3bp_rhs_function,
-    cr3bp_stm_rhs_function,
+    cr3bp_rhs_expr,
     linear_collinear_eigenvalues,
-    linear_collinear_rhs_function,
+    linear_collinear_matrix_expr,
 )
-from spaceflight.environment.cr3bp import Cr3bpSystem, jacobi_constant, libration_point
+from spaceflight.environment.cr3bp import Cr3bpSystem, jacobi_constant_expr, libration_point
 from spaceflight.mission.cr3bp import Cr3bpPropagationCase
+from spaceflight.simulate.codegen import compile_function
+from spaceflight.simulate.engine import Compiled, Integration, OdeSystem, compile_system
+from spaceflight.simulate.engine import integrate as engine_integrate
+from spaceflight.simulate.engine import sample as engine_sample
+from spaceflight.simulate.events import EventSpec
+from spaceflight.simulate.integrators import IntegratorSettings, single_step_function
 from spaceflight.simulate.result import Result, make_summary
 
 __all__ = [
-    "integrate_casadi",
+    "DAY_S",
+    "PARAMETER_NAMES",
+    "PLANE_CROSSING",
+    "Model",
+    "Cr3bpPropagation",
+    "cr3bp_ode_system",
+    "cr3bp_parameters",
+    "propagate",
     "propagate_cr3bp",
     "propagate_cr3bp_with_stm",
     "propagate_linear",
-    "relative_state_table",
     "run_cr3bp_case",
 ]
 
 DAY_S = 86400.0
+Model = Literal["full", "stm", "linear"]
+PARAMETER_NAMES = ("mass_parameter", "time_unit", "length_unit", "origin_x")
+PLANE_CROSSING = "xz_plane_crossing"
+_STATE_OUTPUTS = ("x_km", "y_km", "z_km", "vx_mps", "vy_mps", "vz_mps")
+_SIZES = {"full": 6, "stm": 42, "linear": 6}
 
 
-def integrate_casadi(
-    rhs: ca.Function,
-    initial_state: npt.ArrayLike,
-    parameter: float,
-    duration: float,
-    t_eval: npt.ArrayLike | None = None,
-    relative_tolerance: float = 1e-12,
-    absolute_tolerance: float = 1e-14,
-    events: Sequence[Callable[..., float]] | Callable[..., float] | None = None,
-    dense_output: bool = False,
-) -> Any:
-    """Integrate ``x' = rhs(x, parameter)`` with SciPy's DOP853.
+def _derivative(model: Model, x: ca.SX, first: ca.SX) -> ca.SX:
+    """Canonical-time derivative of the model's state (``first`` is mu, or B if linear)."""
+    if model == "linear":
+        return linear_collinear_matrix_expr(first) @ x
+    f = cr3bp_rhs_expr(x[0:6], first)
+    if model == "full":
+        return f
+    phi = ca.reshape(x[6:42], 6, 6)
+    return ca.vertcat(f, ca.vec(ca.jacobian(f, x[0:6]) @ phi))
+
+
+@lru_cache(maxsize=8)
+def cr3bp_ode_system(model: Model = "full", crossing_direction: int = -1) -> OdeSystem:
+    """The CR3BP as an engine system (variables in the module docstring).
+
+    One event, :data:`PLANE_CROSSING`: the x-z plane, ``e = y`` (canonical), with action
+    ``stop`` in the given direction. It is watched only when the run asks for it
+    (:func:`propagate`); otherwise the event list is empty.
 
     Parameters
     ----------
-    rhs : casadi.Function
-        ``(state[n], parameter) -> state_dot[n]``.
-    initial_state : array_like, shape (n,)
-        Initial state, units of ``rhs``.
-    parameter : float
-        Second input of ``rhs`` (for example :math:`\\mu` or :math:`B`).
-    duration : float
-        Integration time, time units of ``rhs``, > 0.
-    t_eval : array_like, optional
-        Output times in [0, duration].
-    relative_tolerance, absolute_tolerance : float
-        DOP853 tolerances.
-    events : callable or sequence of callables, optional
-        SciPy event functions ``g(t, x)``.
-    dense_output : bool
-        Keep the continuous extension.
+    model : {"full", "stm", "linear"}
+        Eq. (1), eqs. (1)-(2) with :math:`\\Phi`, or eq. (4) of
+        :mod:`spaceflight.dynamics.cr3bp`.
+    crossing_direction : {-1, 1}
+        Direction of the y = 0 crossing that stops the run (-1: y decreasing).
 
     Returns
     -------
-    scipy.integrate.OdeResult
+    OdeSystem
+    """
+    if model not in _SIZES:
+        raise ValueError(f"model must be 'full', 'stm' or 'linear', got {model!r}")
+    if crossing_direction not in (-1, 1):
+        raise ValueError(f"crossing_direction must be -1 or 1, got {crossing_direction!r}")
+    t = ca.SX.sym("t")
+    x = ca.SX.sym("x", _SIZES[model])
+    p = ca.SX.sym("p", len(PARAMETER_NAMES))
+    first, time_unit, length_unit, origin_x = p[0], p[1], p[2], p[3]
+    rhs = ca.Function("cr3bp_" + model, [t, x, p], [_derivative(model, x, first) / time_unit],
+                      ["t", "x", "p"], ["xdot"])
+    events = ca.Function("cr3bp_events", [t, x, p], [x[1]], ["t", "x", "p"], ["e"])
+    km = length_unit / 1e3
+    mps = length_unit / time_unit
+    columns = [(x[0] - origin_x) * km, x[1] * km, x[2] * km, x[3] * mps, x[4] * mps,
+               x[5] * mps]
+    names = _STATE_OUTPUTS
+    if model != "linear":
+        columns.append(jacobi_constant_expr(x[0:6], first))
+        names = (*names, "jacobi_constant")
+    outputs = ca.Function("cr3bp_outputs", [t, x, p], [ca.vertcat(*columns)],
+                          ["t", "x", "p"], ["y"])
+    spec = EventSpec(PLANE_CROSSING, direction=crossing_direction, action="stop")
+    return OdeSystem(rhs=rhs, events=events, outputs=outputs, output_names=names,
+                     event_specs=(spec,))
 
-    References
+
+def cr3bp_parameters(system: Cr3bpSystem, origin_x: float = 0.0,
+                     b_coefficient: float | None = None) -> npt.NDArray[np.float64]:
+    """Parameter vector ``[mass_parameter (or B), time_unit_s, length_unit_m, origin_x]``."""
+    first = system.mass_parameter if b_coefficient is None else float(b_coefficient)
+    return np.array([first, system.time_unit, system.length_unit, float(origin_x)])
+
+
+def _settings(relative_tolerance: float, absolute_tolerance: float,
+              time_unit: float) -> IntegratorSettings:
+    # max_step is baked into the compiled step: infinite keeps one library for all systems
+    return IntegratorSettings(method="dop853", rtol=relative_tolerance,
+                              atol=absolute_tolerance, step=1e-3 * time_unit,
+                              max_step=math.inf)
+
+
+@lru_cache(maxsize=8)
+def _compiled(model: Model, crossing_direction: int, watch_crossing: bool) -> tuple[
+        OdeSystem, Compiled]:
+    system = cr3bp_ode_system(model, crossing_direction)
+    if not watch_crossing:
+        t, x, p = (ca.SX.sym("t"), ca.SX.sym("x", _SIZES[model]),
+                   ca.SX.sym("p", len(PARAMETER_NAMES)))
+        none = ca.Function("cr3bp_no_events", [t, x, p], [ca.SX(0, 1)],
+                           ["t", "x", "p"], ["e"])
+        system = replace(system, events=none, event_specs=())
+    settings = IntegratorSettings(method="dop853", max_step=math.inf)
+    compiled = compile_system(system, settings)
+    # event location and sampling must use the 8th-order step of the integration
+    compiled.single, _ = compile_function(single_step_function(system.rhs, "dop853"))
+    return system, compiled
+
+
+@dataclass(frozen=True)
+class Cr3bpPropagation:
+    """A CR3BP run on the engine.
+
+    Attributes
     ----------
-    Hairer, Norsett & Wanner, *Solving Ordinary Differential Equations I*, 2nd ed.,
-    1993, section II.10 (DOP853).
+    system : OdeSystem
+        The system integrated.
+    parameters : ndarray, shape (4,)
+        Its parameter vector (:data:`PARAMETER_NAMES`).
+    run : Integration
+        The engine's accepted points (``times`` in [s], ``states`` canonical).
+    compiled : Compiled
+        The Functions that ran (for sampling).
+    time_unit : float
+        :math:`T`, [s].
     """
-    if not duration > 0.0:
-        raise ValueError(f"duration must be > 0, got {duration!r}")
-    x0 = np.asarray(initial_state, dtype=float).ravel()
-    p = float(parameter)
 
-    def fun(_t: float, x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-        return np.asarray(rhs(x, p)).ravel()
+    system: OdeSystem
+    parameters: npt.NDArray[np.float64]
+    run: Integration
+    compiled: Compiled
+    time_unit: float
 
-    sol = solve_ivp(fun, (0.0, float(duration)), x0, method="DOP853", t_eval=t_eval,
-                    rtol=relative_tolerance, atol=absolute_tolerance, events=events,
-                    dense_output=dense_output)
-    if sol.status < 0:
-        raise RuntimeError(f"CR3BP integration failed at t = {sol.t[-1]!r}: {sol.message}")
-    return sol
+    @property
+    def time(self) -> npt.NDArray[np.float64]:
+        """Accepted times, canonical."""
+        return self.run.times / self.time_unit
 
+    @property
+    def final_state(self) -> npt.NDArray[np.float64]:
+        """State at the end of the run (at the stop event when one ended it), canonical."""
+        return np.asarray(self.run.states[-1], dtype=float)
 
-def propagate_cr3bp(state: npt.ArrayLike, mass_parameter: float, duration: float,
-                    t_eval: npt.ArrayLike | None = None, **kwargs: Any) -> Any:
-    """Propagate the full CR3BP (barycentric frame R, canonical units).
+    def event_time(self, name: str = PLANE_CROSSING) -> float | None:
+        """Canonical time of the first event ``name``, or None."""
+        times = [e.time_s for e in self.run.events if e.name == name]
+        return times[0] / self.time_unit if times else None
 
-    See :func:`integrate_casadi` for the keyword arguments.
-    """
-    return integrate_casadi(cr3bp_rhs_function(), state, mass_parameter, duration,
-                            t_eval, **kwargs)
+    def sample(self, output_step: float) -> pd.DataFrame:
+        """Outputs every ``output_step`` [s] and at the end, with the integration's accuracy.
 
-
-def propagate_cr3bp_with_stm(state: npt.ArrayLike, mass_parameter: float, duration: float,
-                             **kwargs: Any) -> Any:
-    """Propagate the CR3BP with its variational equations from :math:`\\Phi(0)=I`.
-
-    The solution holds ``[x(6), vec(Phi)(36)]`` (column-major); see
-    :func:`integrate_casadi` for the keyword arguments.
-    """
-    ext = np.concatenate([np.asarray(state, float).ravel(), np.eye(6).ravel(order="F")])
-    return integrate_casadi(cr3bp_stm_rhs_function(), ext, mass_parameter, duration,
-                            **kwargs)
+        Returns
+        -------
+        pandas.DataFrame
+            ``time_s`` and the system's output columns.
+        """
+        times, values = engine_sample(self.system, self.run, output_step, self.compiled)
+        table = pd.DataFrame(values, columns=list(self.system.output_names))
+        table.insert(0, "time_s", times)
+        return table
 
 
-def propagate_linear(relative_state: npt.ArrayLike, b_coefficient: float, duration: float,
-                     t_eval: npt.ArrayLike | None = None, **kwargs: Any) -> Any:
-    """Propagate the linear model about a collinear point (state relative to it)."""
-    return integrate_casadi(linear_collinear_rhs_function(), relative_state, b_coefficient,
-                            duration, t_eval, **kwargs)
-
-
-def relative_state_table(system: Cr3bpSystem, time: npt.ArrayLike,
-                         relative_states: npt.ArrayLike, prefix: str = "") -> pd.DataFrame:
-    """Table of canonical states relative to a libration point, in km and m/s.
+def propagate(system: Cr3bpSystem, state: npt.ArrayLike, duration: float,
+              model: Model = "full", *, origin_x: float = 0.0,
+              b_coefficient: float | None = None, crossing_direction: int | None = None,
+              relative_tolerance: float = 1e-13,
+              absolute_tolerance: float = 1e-14) -> Cr3bpPropagation:
+    """Integrate one CR3BP model on the engine with DOP853.
 
     Parameters
     ----------
     system : Cr3bpSystem
-        Units.
-    time : array_like, shape (N,)
-        Canonical times.
-    relative_states : array_like, shape (6, N)
-        ``[x, y, z, vx, vy, vz]`` relative to the point, frame R, canonical units.
-    prefix : str
-        Column prefix (``"nonlinear_"``).
+        Mass parameter and units.
+    state : array_like, shape (6,) or (42,)
+        Initial state, canonical, frame R (barycentric; relative to the point for the
+        linear model). For ``model="stm"`` a 6-state is extended with :math:`\\Phi(0) = I`.
+    duration : float
+        Canonical time, > 0; the run ends there unless the plane crossing stops it first.
+    model : {"full", "stm", "linear"}
+    origin_x : float
+        Origin of the output columns (canonical x of the libration point).
+    b_coefficient : float, optional
+        :math:`B` of the linear model (default: from :math:`\\mu` at L1 is *not* implied;
+        it is required for ``model="linear"``).
+    crossing_direction : {-1, 1}, optional
+        Stop at the first y = 0 crossing in this direction (event :data:`PLANE_CROSSING`).
+    relative_tolerance, absolute_tolerance : float
+        DOP853 tolerances (canonical units; down to 1e-13 and 1e-14).
 
     Returns
     -------
-    pandas.DataFrame
-        ``time_s`` and ``{prefix}x_km, y_km, z_km, vx_mps, vy_mps, vz_mps``.
+    Cr3bpPropagation
+
+    Raises
+    ------
+    RuntimeError
+        When the engine reports a failure (non-finite state, step-size collapse).
     """
-    t = np.asarray(time, float)
-    s = system.state_to_si(np.asarray(relative_states, float).T)
-    data = {"time_s": t * system.time_unit}
-    for i, axis in enumerate("xyz"):
-        data[f"{prefix}{axis}_km"] = s[:, i] / 1e3
-    for i, axis in enumerate("xyz"):
-        data[f"{prefix}v{axis}_mps"] = s[:, 3 + i]
-    return pd.DataFrame(data)
+    if not duration > 0.0:
+        raise ValueError(f"duration must be > 0 (canonical time), got {duration!r}")
+    if model == "linear" and b_coefficient is None:
+        raise ValueError("the linear model needs b_coefficient (B of the collinear point)")
+    x0 = np.asarray(state, dtype=float).ravel()
+    if model == "stm" and x0.size == 6:
+        x0 = np.concatenate([x0, np.eye(6).ravel(order="F")])
+    if x0.size != _SIZES[model]:
+        raise ValueError(f"model {model!r} needs a state of {_SIZES[model]}, got {x0.size}")
+    ode, compiled = _compiled(model, crossing_direction or -1, crossing_direction is not None)
+    p = cr3bp_parameters(system, origin_x, b_coefficient if model == "linear" else None)
+    settings = _settings(relative_tolerance, absolute_tolerance, system.time_unit)
+    run = engine_integrate(ode, x0, p, duration * system.time_unit, settings,
+                           compiled=compiled)
+    if run.failure is not None:
+        raise RuntimeError(f"CR3BP integration failed: {run.failure}")
+    return Cr3bpPropagation(system=ode, parameters=p, run=run, compiled=compiled,
+                            time_unit=system.time_unit)
+
+
+def propagate_cr3bp(system: Cr3bpSystem, state: npt.ArrayLike, duration: float,
+                    **kwargs: Any) -> Cr3bpPropagation:
+    """Propagate the full CR3BP, eq. (1) (see :func:`propagate` for the arguments)."""
+    return propagate(system, state, duration, "full", **kwargs)
+
+
+def propagate_cr3bp_with_stm(system: Cr3bpSystem, state: npt.ArrayLike, duration: float,
+                             **kwargs: Any) -> Cr3bpPropagation:
+    """Propagate the CR3BP with :math:`\\Phi` from :math:`\\Phi(0) = I`, eqs. (1)-(2).
+
+    The states hold ``[x(6), vec(Phi)(36)]`` (column-major); see :func:`propagate`.
+    """
+    return propagate(system, state, duration, "stm", **kwargs)
+
+
+def propagate_linear(system: Cr3bpSystem, relative_state: npt.ArrayLike,
+                     b_coefficient: float, duration: float,
+                     **kwargs: Any) -> Cr3bpPropagation:
+    """Propagate the linear model about a collinear point, eq. (4) (state from the point)."""
+    return propagate(system, relative_state, duration, "linear",
+                     b_coefficient=b_coefficient, **kwargs)
 
 
 def run_cr3bp_case(case: Cr3bpPropagationCase) -> Result:
@@ -167,7 +306,8 @@ def run_cr3bp_case(case: Cr3bpPropagationCase) -> Result:
     Trajectory columns (frame R, origin at the libration point): ``time_s``,
     ``time_days`` and, for the linear model, ``x_km, y_km, z_km, vx_mps, vy_mps,
     vz_mps``; for the nonlinear model the same with prefix ``nonlinear_`` (without prefix
-    when only the nonlinear model runs), plus ``nonlinear_jacobi_constant``.
+    when only the nonlinear model runs), plus ``nonlinear_jacobi_constant``. Samples
+    every ``output_step`` and at the end.
 
     Summary keys: ``B_<point>``, ``eigenvalues`` (``[[re, im], ...]``, 1/canonical time),
     ``eigenvalues_per_day``, ``mass_parameter``, ``libration_point_x``, ``time_unit_s``,
@@ -184,8 +324,6 @@ def run_cr3bp_case(case: Cr3bpPropagationCase) -> Result:
     ic = case.initial_state
     rel0 = system.state_to_canonical([ic.x, ic.y, ic.z, ic.vx, ic.vy, ic.vz])
     duration = prop.duration / system.time_unit
-    n_out = int(np.floor(prop.duration / prop.output_step + 1e-9)) + 1
-    t_eval = np.linspace(0.0, (n_out - 1) * prop.output_step / system.time_unit, n_out)
     tol = {"relative_tolerance": prop.relative_tolerance,
            "absolute_tolerance": prop.absolute_tolerance}
 
@@ -200,31 +338,30 @@ def run_cr3bp_case(case: Cr3bpPropagationCase) -> Result:
         "frame": "rotating frame R, origin at the libration point",
         f"B_{point}": b_used,
         f"B_{point}_from_mass_parameter": b_from_mu,
+        "integrator": "engine DOP853 (spaceflight.simulate.dop853)",
     }
     eig = linear_collinear_eigenvalues(b_used)
     extra["eigenvalues"] = [[float(e.real), float(e.imag)] for e in eig]
     extra["eigenvalues_per_day"] = [[float(e.real) * DAY_S / system.time_unit,
                                      float(e.imag) * DAY_S / system.time_unit] for e in eig]
-    failure = None
     if prop.model in ("linear", "both"):
-        sol = propagate_linear(rel0, b_used, duration, t_eval, **tol)
-        frames.append(relative_state_table(system, sol.t, sol.y))
+        run = propagate_linear(system, rel0, b_used, duration, **tol)
+        frames.append(run.sample(prop.output_step))
     if prop.model in ("nonlinear", "both"):
         prefix = "nonlinear_" if prop.model == "both" else ""
         x0 = rel0 + np.concatenate([r_point, np.zeros(3)])
-        sol = propagate_cr3bp(x0, mu, duration, t_eval, **tol)
-        rel = sol.y - np.concatenate([r_point, np.zeros(3)])[:, None]
-        table = relative_state_table(system, sol.t, rel, prefix)
-        jac = jacobi_constant(sol.y.T, mu)
-        table[f"{prefix}jacobi_constant"] = jac
+        run = propagate_cr3bp(system, x0, duration, origin_x=float(r_point[0]), **tol)
+        table = run.sample(prop.output_step)
+        table = table.rename(columns={c: prefix + c for c in table.columns if c != "time_s"})
         frames.append(table)
+        jac = table[f"{prefix}jacobi_constant"].to_numpy()
         extra["jacobi_constant_initial"] = float(jac[0])
         extra["jacobi_constant_relative_drift"] = float(np.max(np.abs(jac / jac[0] - 1.0)))
     trajectory = frames[0]
     for table in frames[1:]:
         trajectory = trajectory.merge(table, on="time_s", how="left")
     trajectory.insert(1, "time_days", trajectory["time_s"] / DAY_S)
-    summary = make_summary(case.name, trajectory, extra=extra, failure=failure)
+    summary = make_summary(case.name, trajectory, extra=extra)
     return Result(case_name=case.name, kind="cr3bp", trajectory=trajectory,
-                  summary=summary, failure=failure,
+                  summary=summary, failure=None,
                   extras={"model": prop.model, "libration_point": point})

@@ -23,7 +23,9 @@ from typing import Literal
 
 import casadi as ca
 
-IntegratorName = Literal["dopri5", "rk4"]
+from spaceflight.simulate import dop853
+
+IntegratorName = Literal["dopri5", "rk4", "dop853"]
 
 # Dormand & Prince (1980) 5(4) tableau (Hairer, Norsett & Wanner, Solving ODEs I,
 # 2nd ed., 1993, Table 5.2).
@@ -47,8 +49,9 @@ class IntegratorSettings:
 
     Parameters
     ----------
-    method : {"dopri5", "rk4"}
-        Adaptive Dormand-Prince 5(4) with local error control, or fixed-step RK4.
+    method : {"dopri5", "rk4", "dop853"}
+        Adaptive Dormand-Prince 5(4) with local error control, fixed-step RK4, or the
+        adaptive 8th-order Dormand-Prince 8(5,3) (:mod:`spaceflight.simulate.dop853`).
     rtol, atol : float
         Relative and absolute local error tolerances (dopri5), per component.
     step : float
@@ -71,8 +74,10 @@ class IntegratorSettings:
     max_steps: int = 2_000_000
 
     def __post_init__(self) -> None:
-        if self.method not in ("dopri5", "rk4"):
-            raise ValueError(f"integrator method {self.method!r}: allowed 'dopri5', 'rk4'")
+        if self.method not in ("dopri5", "rk4", "dop853"):
+            raise ValueError(
+                f"integrator method {self.method!r}: allowed 'dopri5', 'rk4', 'dop853'"
+            )
         for name in ("rtol", "atol", "step", "max_step", "min_step", "max_steps"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"integrator {name} must be > 0, got {getattr(self, name)}")
@@ -135,6 +140,8 @@ def step_function(f: ca.Function, settings: IntegratorSettings) -> ca.Function:
     Dormand, J. R. & Prince, P. J., "A family of embedded Runge-Kutta formulae",
     J. Comput. Appl. Math. 6 (1980) 19-26; Hairer, Norsett & Wanner (1993), sec. II.4.
     """
+    if settings.method == "dop853":
+        return dop853.step_function(f, settings)
     nx = f.size1_in(1)
     z = ca.SX.sym("z", nx + 2)
     p = ca.SX.sym("p", f.size1_in(2))
@@ -172,14 +179,17 @@ def step_function(f: ca.Function, settings: IntegratorSettings) -> ca.Function:
     )
 
 
-def single_step_function(f: ca.Function) -> ca.Function:
-    """A dopri5 5th-order step of a given size ``h`` with no error control.
+def single_step_function(f: ca.Function, method: IntegratorName = "dopri5") -> ca.Function:
+    """A dopri5 5th-order step (``method="dop853"``: the 8th-order DOP853 step) of a given
+    size ``h`` with no error control.
 
     ``single(t, x, p, h) -> x(t + h)``. Used to locate events inside an accepted step
     and to sample outputs at arbitrary times from the preceding accepted step: the
     sample has the local accuracy of the integration itself, so results do not depend
     on the output grid.
     """
+    if method == "dop853":
+        return dop853.single_step_function(f)
     nx = f.size1_in(1)
     t = ca.SX.sym("t")
     x = ca.SX.sym("x", nx)
