@@ -1,7 +1,7 @@
 """The Python API: dispatch of ``run`` by case kind, progress, outputs, shipped cases.
 
-A toy case kind and runner are registered with monkeypatch so that these tests check the
-API's own behaviour without running any physics.
+A toy case kind and runner are registered in the kind registry with monkeypatch so that
+these tests check the API's own behaviour without running any physics.
 """
 
 from __future__ import annotations
@@ -15,9 +15,10 @@ import pytest
 
 import spaceflight
 from spaceflight import api
-from spaceflight.io import kinds
 from spaceflight.io.casefile import shipped_case_names
+from spaceflight.io.errors import CaseError
 from spaceflight.mission.quantity import CaseModel, Length
+from spaceflight.runners import registry
 from spaceflight.simulate.result import Event, Result, make_summary
 
 
@@ -38,10 +39,18 @@ def run_toy(case: ToyCase, progress=None) -> Result:
     return Result(case_name=case.name, kind=case.kind, trajectory=trajectory, summary=summary)
 
 
+def _toy_runner():
+    return run_toy  # looked up when called, so tests may monkeypatch run_toy
+
+
+TOY = registry.CaseKind(
+    "toy", "test-only kind", lambda: ToyCase, _toy_runner, None, commands=("run", "target")
+)
+
+
 @pytest.fixture
 def toy_kind(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setitem(kinds.CASE_KINDS, "toy", f"{__name__}:ToyCase")
-    monkeypatch.setitem(api.RUNNERS, "toy", f"{__name__}:run_toy")
+    monkeypatch.setitem(registry.KINDS, "toy", TOY)
 
 
 def _toy_file(tmp_path: Path) -> Path:
@@ -76,8 +85,15 @@ def test_unknown_kind_has_no_runner() -> None:
     class Stray(CaseModel):
         kind: str = "stray"
 
-    with pytest.raises(ValueError, match="'stray' has no runner; allowed kinds: point-mass"):
+    with pytest.raises(CaseError, match="'stray': case kind has no runner; allowed kinds: point-m"):
         api.run(Stray())
+
+
+def test_run_accepts_a_name_or_a_path(toy_kind: None, tmp_path: Path) -> None:
+    assert api.run(_toy_file(tmp_path)).case_name == "toy"
+    assert spaceflight.run(str(_toy_file(tmp_path))).case_name == "toy"
+    result = spaceflight.run("isee3-stability-spinning")
+    assert result.summary["case"] == "isee3-stability-spinning"
 
 
 def test_write_outputs_without_plots(toy_kind: None, tmp_path: Path) -> None:
@@ -90,23 +106,53 @@ def test_write_outputs_without_plots(toy_kind: None, tmp_path: Path) -> None:
     assert summary["max"]["altitude_m"] == 2000.0
 
 
-def test_every_kind_has_a_runner() -> None:
-    assert set(kinds.CASE_KINDS) == set(api.RUNNERS)
-
-
 @pytest.mark.parametrize("name", shipped_case_names())
 def test_every_shipped_case_validates(name: str) -> None:
     case = api.load_case(name)
-    assert case.kind in api.RUNNERS
+    assert case.kind in registry.KINDS
     assert isinstance(case.name, str) and case.name
 
 
-@pytest.mark.parametrize("kind", sorted(kinds.CASE_KINDS))
-def test_every_kind_model_and_runner_exist(kind: str) -> None:
-    """The explicit kind tables name classes and functions that exist."""
-    model = kinds.import_target(kinds.CASE_KINDS[kind])
+@pytest.mark.parametrize("kind", registry.kind_names())
+def test_every_kind_schema_runner_and_plotter_exist(kind: str) -> None:
+    """The one kind table names classes and functions that exist."""
+    entry = registry.KINDS[kind]
+    model = entry.schema()
     assert isinstance(model, type) and "kind" in model.model_fields
-    assert callable(kinds.import_target(api.RUNNERS[kind]))
+    assert model.model_fields["kind"].default == kind
+    assert callable(entry.runner())
+    assert entry.plotter() is None or callable(entry.plotter())
+    assert set(entry.commands) <= set(registry.COMMANDS) and "run" in entry.commands
+
+
+def test_every_shipped_kind_is_shipped_once_at_least() -> None:
+    shipped = {api.load_case(name).kind for name in shipped_case_names()}
+    assert shipped == set(registry.kind_names())
+
+
+def test_import_spaceflight_loads_no_numeric_stack() -> None:
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, spaceflight; spaceflight.CaseError; "
+        "import spaceflight.runners; "
+        "print([m for m in ('numpy', 'pandas', 'casadi', 'matplotlib', 'pint', 'pydantic')"
+        " if m in sys.modules])"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.stdout.strip() == "[]", done.stderr
+
+
+def test_public_api_names() -> None:
+    for name in spaceflight.__all__:
+        assert getattr(spaceflight, name) is not None
+    assert spaceflight.write_outputs is api.write_outputs
+    assert issubclass(spaceflight.CaseError, spaceflight.SpaceflightError)
+    assert issubclass(spaceflight.OutputError, OSError)
+    assert issubclass(spaceflight.OptionError, ValueError)
+    with pytest.raises(AttributeError, match="no attribute 'nope'"):
+        spaceflight.nope  # noqa: B018
 
 
 @pytest.mark.parametrize("name", shipped_case_names())

@@ -130,7 +130,7 @@ def test_target_prints_miss_and_writes_the_targeted_case(
         targeted = {**raw, "altitude": "3 km"}
         return types.SimpleNamespace(
             converged=True,
-            parameters={"altitude": "3 km"},
+            parameters={"bank_end": 1.3700834628155487, "aoa_scale": 1.02},
             miss={"final_altitude_m": 0.4},
             margins={"heat_flux_W_m2": 1.5e4},
             result=test_api.run_toy(case),
@@ -157,6 +157,7 @@ def test_target_prints_miss_and_writes_the_targeted_case(
     assert status == 0
     printed = capsys.readouterr().out
     assert "converged" in printed and "final_altitude_m" in printed and "heat_flux_W_m2" in printed
+    assert "78.5 deg" in printed and "1.02" in printed
     assert spaceflight.load_case(written).altitude == 3000.0
     assert (tmp_path / "out" / "summary.json").is_file()
 

@@ -40,6 +40,7 @@ from spaceflight.mission.quantity import (
     Torque,
     Unit,
 )
+from spaceflight.runners import registry
 
 
 class ConstantBank(CaseModel):
@@ -87,6 +88,8 @@ class ToyCase(CaseModel):
             raise ValueError(f"phase names must be unique, got {names}")
         return self
 
+
+_TOY = registry.CaseKind("toy", "test-only kind", lambda: ToyCase, lambda: None)
 
 GOOD = """
 kind = "toy"
@@ -275,7 +278,7 @@ def test_missing_kind() -> None:
 
 
 def test_load_case_from_path_with_registered_kind(tmp_path: Path, monkeypatch) -> None:
-    monkeypatch.setitem(kinds.CASE_KINDS, "toy", f"{__name__}:ToyCase")
+    monkeypatch.setitem(registry.KINDS, "toy", _TOY)
     path = tmp_path / "toy.toml"
     path.write_text(GOOD, encoding="utf-8")
     loaded = read_case(path)
@@ -297,7 +300,7 @@ def test_invalid_toml_and_missing_file(tmp_path: Path) -> None:
 
 
 def test_written_case_reads_back_with_overrides(tmp_path: Path, monkeypatch) -> None:
-    monkeypatch.setitem(kinds.CASE_KINDS, "toy", f"{__name__}:ToyCase")
+    monkeypatch.setitem(registry.KINDS, "toy", _TOY)
     raw = tomllib.loads(GOOD)
     path = write_case(
         tmp_path / "out" / "targeted.toml",

@@ -14,6 +14,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
+from spaceflight.io.errors import OutputError
 from spaceflight.io.results import (
     json_safe,
     read_summary,
@@ -59,6 +60,8 @@ def test_write_result_writes_both_files_and_returns_their_paths(tmp_path: Path) 
     paths = write_result(_result(), out_dir)
     assert paths == {"trajectory": out_dir / "trajectory.csv", "summary": out_dir / "summary.json"}
     assert all(p.is_file() and p.stat().st_size > 0 for p in paths.values())
+    assert read_summary(out_dir)["files"] == ["trajectory.csv"]
+    assert sorted(p.name for p in out_dir.iterdir()) == ["summary.json", "trajectory.csv"]
 
 
 def test_trajectory_csv_has_no_index_column_and_round_trips(tmp_path: Path) -> None:
@@ -132,7 +135,7 @@ def test_failed_result_still_writes_files_and_records_the_failure(tmp_path: Path
 def test_out_dir_that_is_a_file_is_refused(tmp_path: Path) -> None:
     a_file = tmp_path / "not_a_dir"
     a_file.write_text("x")
-    with pytest.raises(ValueError, match="not a directory"):
+    with pytest.raises(OutputError, match="is a file, not a folder"):
         write_result(_result(), a_file)
 
 

@@ -3,8 +3,16 @@ and spacecraft.
 
 Public API (imported lazily, nothing runs at import time):
 
-- :func:`load_case` -- read a shipped case by name or a TOML case file by path;
-- :func:`run` -- run a validated case and return an immutable :class:`Result`.
+- :func:`load_case` -- read a shipped case by name, a TOML case file by path, or a dict;
+- :func:`run` -- run a case (or a case name or path) and return an immutable ``Result``;
+- :func:`write_outputs` -- write ``trajectory.csv``, ``plots/*.png`` and ``summary.json``;
+- :func:`monte_carlo` -- dispersed runs of a point-mass case in one batch;
+- :func:`target` -- adjust a point-mass case's guidance to meet its target (IPOPT);
+- :func:`list_cases` -- the shipped cases with their descriptions.
+
+Errors derive from :class:`SpaceflightError`: :class:`CaseError` (bad case, with the
+key path), :class:`OptionError` (argument out of range), :class:`OutputError`
+(unusable output folder or failed write).
 """
 
 from __future__ import annotations
@@ -12,12 +20,36 @@ from __future__ import annotations
 from typing import Any
 
 __version__ = "0.1.0"
-__all__ = ["__version__", "load_case", "run"]
+__all__ = [
+    "CaseError",
+    "OptionError",
+    "OutputError",
+    "SpaceflightError",
+    "__version__",
+    "list_cases",
+    "load_case",
+    "monte_carlo",
+    "read_case",
+    "run",
+    "target",
+    "write_outputs",
+]
+
+_API = ("list_cases", "load_case", "monte_carlo", "read_case", "run", "target", "write_outputs")
+_ERRORS = ("CaseError", "OptionError", "OutputError", "SpaceflightError")
 
 
 def __getattr__(name: str) -> Any:
-    if name in ("load_case", "run"):
+    if name in _API:
         from spaceflight import api
 
         return getattr(api, name)
+    if name in _ERRORS:
+        from spaceflight.io import errors
+
+        return getattr(errors, name)
     raise AttributeError(f"module 'spaceflight' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)

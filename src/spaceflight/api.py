@@ -1,62 +1,81 @@
-"""The Python API: load a case, run it, write its outputs.
+"""The Python API: load a case, run it, write its outputs, disperse or target it.
 
 >>> import spaceflight
 >>> case = spaceflight.load_case("hermes-aoa-bank")      # doctest: +SKIP
 >>> result = spaceflight.run(case)                       # doctest: +SKIP
 >>> result.summary["events"]                             # doctest: +SKIP
 
-Each case kind has one runner, named explicitly in :data:`RUNNERS` and imported only
-when a case of that kind is run, so ``import spaceflight`` stays cheap.
+Each case kind's schema, runner and plotter come from the one registry,
+:data:`spaceflight.runners.registry.KINDS`, imported only when a case of that kind is
+used, so ``import spaceflight`` stays cheap.
+
+Errors
+------
+Every function here raises the package's own exception types
+(:mod:`spaceflight.io.errors`): :class:`~spaceflight.io.errors.CaseError` for a bad
+case or a case of a kind the function does not apply to (key path ``kind``),
+:class:`~spaceflight.io.errors.OptionError` for an argument out of range and
+:class:`~spaceflight.io.errors.OutputError` for an unusable output folder.
 """
 
 from __future__ import annotations
 
 import inspect
-from collections.abc import Callable
+import math
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from spaceflight.io.casefile import LoadedCase, list_cases, read_case
-from spaceflight.io.casefile import load_case as _load_case
-from spaceflight.io.kinds import CASE_KINDS, import_target
+from spaceflight.io.errors import NO_VALUE, CaseError, OptionError, OutputError
+from spaceflight.io.outdir import OutputFolder
+from spaceflight.runners.registry import (
+    CaseKind,
+    find_kind,
+    kind_names,
+    kind_of_model,
+    kinds_supporting,
+)
 
 if TYPE_CHECKING:
     from pydantic import BaseModel
 
+    from spaceflight.analysis.dispersion import MonteCarloResult
+    from spaceflight.optimize.targeting import TargetingResult
     from spaceflight.simulate.result import Result
 
 __all__ = [
-    "RUNNERS",
+    "CaseLike",
     "Outputs",
+    "check_dispersion_factors",
+    "kind_for",
     "list_cases",
     "load_case",
+    "monte_carlo",
+    "open_output",
     "read_case",
+    "require_command",
     "run",
     "runner_for",
+    "target",
     "write_outputs",
 ]
 
-#: case kind -> "module:function" that runs a case of that kind and returns a Result.
-RUNNERS: dict[str, str] = {
-    "point-mass": "spaceflight.simulate.point_mass:run_point_mass_case",
-    "attitude": "spaceflight.analysis.attitude_sweeps:run_attitude_case",
-    "cr3bp": "spaceflight.simulate.cr3bp:run_cr3bp_case",
-    "cr3bp-halo": "spaceflight.analysis.halo:run_halo_case",
-    "attitude-stability": "spaceflight.analysis.attitude_stability:run_attitude_stability_case",
-}
-
+#: A case argument: a validated model, a LoadedCase, a shipped name, a path or a dict.
+CaseLike = Any
 #: A progress callback: ``callback(done, total)``; ``total`` may be None when unknown.
 ProgressCallback = Callable[..., None]
 
 
-def load_case(name_or_path: str | Path) -> BaseModel:
-    """Read and validate a case: a shipped case name or a path to a TOML case file.
+def load_case(name_or_path: str | Path | Mapping[str, Any]) -> BaseModel:
+    """Read and validate a case: a shipped case name, a TOML file path or a raw dict.
 
     Parameters
     ----------
-    name_or_path : str or pathlib.Path
-        Shipped case name (``spaceflight cases`` lists them) or ``.toml`` file path.
+    name_or_path : str, pathlib.Path or mapping
+        Shipped case name (``spaceflight cases`` lists them), ``.toml`` file path, or
+        the raw case dictionary (quantities as strings with units).
 
     Returns
     -------
@@ -66,29 +85,68 @@ def load_case(name_or_path: str | Path) -> BaseModel:
     Raises
     ------
     spaceflight.io.errors.CaseError
-        Naming the key, the value given and what is allowed, for every problem.
+        Naming the file, the key, the value given and what is allowed, for every problem.
     """
-    return _load_case(name_or_path)
+    return read_case(name_or_path).model
 
 
-def _kind_of(case: BaseModel) -> str:
-    kind = getattr(case, "kind", None)
-    if isinstance(kind, str):
-        return kind
-    for name, target in CASE_KINDS.items():
-        if target.endswith(":" + type(case).__name__):
-            return name
-    raise ValueError(
-        f"case of type {type(case).__name__} has no 'kind'; allowed kinds: {', '.join(RUNNERS)}"
-    )
+def _as_loaded(case: CaseLike) -> tuple[BaseModel, str]:
+    """The validated model of any case argument and its source name ("" if unknown)."""
+    if isinstance(case, LoadedCase):
+        return case.model, case.source
+    if isinstance(case, (str, Path, Mapping)):
+        loaded = read_case(case)
+        return loaded.model, loaded.source
+    if kind_of_model(case) is None:
+        kind = getattr(case, "kind", NO_VALUE)
+        allowed = ", ".join(kind_names())
+        if kind is NO_VALUE:
+            raise CaseError(
+                "",
+                NO_VALUE,
+                f"expected a case (from spaceflight.load_case), a shipped case name, a path "
+                f"or a case dictionary, got {type(case).__name__}",
+            )
+        raise CaseError("kind", kind, f"case kind has no runner; allowed kinds: {allowed}")
+    return case, ""
 
 
-def runner_for(case: BaseModel) -> Callable[..., Result]:
-    """The function that runs ``case`` (from :data:`RUNNERS`, by the case's ``kind``)."""
-    kind = _kind_of(case)
-    if kind not in RUNNERS:
-        raise ValueError(f"case kind {kind!r} has no runner; allowed kinds: {', '.join(RUNNERS)}")
-    return import_target(RUNNERS[kind])  # type: ignore[return-value]
+def _as_model(case: CaseLike) -> BaseModel:
+    return _as_loaded(case)[0]
+
+
+def kind_for(case: CaseLike) -> CaseKind:
+    """The registry entry of ``case`` (any case argument, see :func:`run`)."""
+    model = _as_model(case)
+    entry = find_kind(kind_of_model(model))
+    assert entry is not None  # _as_model checked it
+    return entry
+
+
+def require_command(case: CaseLike, command: str) -> BaseModel:
+    """The validated model of ``case`` when ``command`` applies to its kind.
+
+    Raises
+    ------
+    CaseError
+        Key path ``kind``: the case's kind and the kinds ``command`` applies to.
+    """
+    model, source = _as_loaded(case)
+    entry = kind_for(model)
+    if command not in entry.commands:
+        allowed = ", ".join(repr(k) for k in kinds_supporting(command))
+        raise CaseError(
+            "kind",
+            entry.name,
+            f"'{command}' does not apply to {entry.name} cases; it applies to kinds: {allowed}",
+            source=source,
+        )
+    return model
+
+
+def runner_for(case: CaseLike) -> Callable[..., Result]:
+    """The function that runs ``case`` (from the registry, by the case's kind)."""
+    return kind_for(case).runner()
 
 
 def _accepts_progress(function: Callable[..., Any]) -> bool:
@@ -98,13 +156,14 @@ def _accepts_progress(function: Callable[..., Any]) -> bool:
         return False
 
 
-def run(case: BaseModel | LoadedCase, progress: bool | ProgressCallback = False) -> Result:
-    """Run a validated case and return its immutable result.
+def run(case: CaseLike, progress: bool | ProgressCallback = False) -> Result:
+    """Run a case and return its immutable result.
 
     Parameters
     ----------
-    case : pydantic.BaseModel or LoadedCase
-        A case from :func:`load_case` (or :func:`read_case`).
+    case : pydantic.BaseModel, LoadedCase, str, pathlib.Path or mapping
+        A case from :func:`load_case` (or :func:`read_case`), or what :func:`load_case`
+        accepts: a shipped case name, a case-file path or a raw case dictionary.
     progress : bool or callable, optional
         ``True`` shows a progress bar on the terminal (rich) when the runner reports
         progress; a callable ``callback(done, total=None)`` receives the reports itself.
@@ -116,8 +175,13 @@ def run(case: BaseModel | LoadedCase, progress: bool | ProgressCallback = False)
         ``.trajectory`` (pandas DataFrame, unit-suffixed columns), ``.summary`` (the
         ``summary.json`` dictionary), ``.failure`` (None, or the time and cause of a
         physics failure).
+
+    Raises
+    ------
+    CaseError
+        If ``case`` is not a valid case of a registered kind.
     """
-    model = case.model if isinstance(case, LoadedCase) else case
+    model = _as_model(case)
     runner = runner_for(model)
     if not progress or not _accepts_progress(runner):
         return runner(model)
@@ -158,15 +222,45 @@ class Outputs:
         return [*self.files.values(), *self.plots]
 
 
-def write_outputs(result: Result, out_dir: str | Path, plots: bool = True) -> Outputs:
-    """Write ``trajectory.csv``, ``summary.json`` and (optionally) ``plots/*.png``.
+def open_output(out_dir: str | Path) -> OutputFolder:
+    """An :class:`~spaceflight.io.outdir.OutputFolder` for ``out_dir`` (not yet entered).
+
+    Enter it (``with open_output(d) as folder:``) before a long run to claim the
+    folder early, then pass ``folder`` to :func:`write_outputs`.
+    """
+    return OutputFolder(out_dir)
+
+
+def _stage_figures(result: Result, folder: OutputFolder) -> None:
+    entry = find_kind(result.kind)
+    plotter = None if entry is None else entry.plotter()
+    if plotter is None:
+        return
+    try:
+        plotter(result, folder.staging)
+    except OSError as error:
+        raise OutputError(
+            str(folder.path), f"writing the figures failed: {error.strerror or error}",
+            usage=False,
+        ) from None
+
+
+def write_outputs(
+    result: Result, out_dir: str | Path | OutputFolder, plots: bool = True
+) -> Outputs:
+    """Write ``trajectory.csv``, ``plots/*.png`` (optionally) and ``summary.json``.
+
+    Every file is staged and renamed into place, ``summary.json`` last with the list of
+    files of this run; an earlier run's files in the folder (figures included) are
+    cleared; a folder another run is writing into is refused; a failure part-way leaves
+    the folder as it was.
 
     Parameters
     ----------
     result : spaceflight.simulate.result.Result
         The run's result (a failed run is written too).
-    out_dir : str or pathlib.Path
-        Output folder, created when missing.
+    out_dir : str, pathlib.Path or OutputFolder
+        Output folder, created when missing, or an entered :func:`open_output` folder.
     plots : bool, optional
         Also draw the kind's figures into ``out_dir/plots``.
 
@@ -174,14 +268,131 @@ def write_outputs(result: Result, out_dir: str | Path, plots: bool = True) -> Ou
     -------
     Outputs
         The paths written.
+
+    Raises
+    ------
+    OutputError
+        If the folder is a file, not writable or busy, or writing fails (disk full).
     """
-    from spaceflight.io.results import write_result
+    from spaceflight.io.results import (
+        SUMMARY_FILE,
+        TRAJECTORY_FILE,
+        stage_trajectory,
+        summary_text,
+    )
 
-    out_path = Path(out_dir)
-    files = write_result(result, out_path)
-    figures: tuple[Path, ...] = ()
+    if not isinstance(out_dir, OutputFolder):
+        with OutputFolder(out_dir) as folder:
+            return write_outputs(result, folder, plots)
+    folder = out_dir
+    written = stage_trajectory(result, folder)
     if plots:
-        from spaceflight.plots import plot_result
+        _stage_figures(result, folder)
+    files = folder.staged_files()
+    paths = folder.commit(summary_text(result, files))
+    figures = tuple(paths[name] for name in files if name.startswith("plots/"))
+    named = {"trajectory": paths[TRAJECTORY_FILE], "summary": paths[SUMMARY_FILE]}
+    named.update({Path(n).stem: paths[n] for n in written if n != TRAJECTORY_FILE})
+    return Outputs(files=named, plots=figures)
 
-        figures = tuple(plot_result(result, out_path))
-    return Outputs(files=dict(files), plots=figures)
+
+def check_dispersion_factors(
+    runs: int, fpa_deg: float, density: float, lift: float, drag: float, seed: int = 0
+) -> None:
+    """Check Monte Carlo settings; each bad one is an :class:`OptionError`.
+
+    ``runs`` >= 1; ``seed`` >= 0; ``fpa_deg`` (half-width, deg) finite in [0, 90);
+    ``density``, ``lift`` and ``drag`` (factor 1 +- value) finite in [0, 1), so that
+    every factor stays positive.
+    """
+    if isinstance(runs, bool) or not isinstance(runs, int) or runs < 1:
+        raise OptionError("runs", runs, "expected a whole number >= 1")
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise OptionError("seed", seed, "expected a whole number >= 0")
+    checks = (
+        ("fpa_deg", fpa_deg, 90.0, "a flight-path angle half-width in degrees, in [0, 90)"),
+        ("density", density, 1.0, "a number in [0, 1) (density factor 1 +- value > 0)"),
+        ("lift", lift, 1.0, "a number in [0, 1) (CL factor 1 +- value > 0)"),
+        ("drag", drag, 1.0, "a number in [0, 1) (CD factor 1 +- value > 0)"),
+    )
+    for name, value, upper, allowed in checks:
+        if not isinstance(value, (int, float)) or not (
+            math.isfinite(value) and 0.0 <= value < upper
+        ):
+            raise OptionError(name, value, f"expected {allowed}")
+
+
+def monte_carlo(
+    case: CaseLike,
+    runs: int = 1000,
+    fpa_deg: float = 0.1,
+    density: float = 0.10,
+    lift: float = 0.05,
+    drag: float = 0.0,
+    seed: int = 0,
+    progress: Callable[[int, int], None] | None = None,
+) -> MonteCarloResult:
+    """Run ``runs`` dispersed copies of a point-mass case in one batch (run 0 nominal).
+
+    Parameters
+    ----------
+    case : case argument
+        As for :func:`run`; its kind must support ``dispersion``.
+    runs : int
+        Number of runs, >= 1.
+    fpa_deg : float
+        Initial flight-path angle dispersion, +- [deg], uniform.
+    density, lift, drag : float
+        Density, CL and CD factors 1 +- value, uniform, each in [0, 1).
+    seed : int
+        Random seed, >= 0.
+    progress : callable, optional
+        ``progress(finished_runs, total_runs)``.
+
+    Returns
+    -------
+    spaceflight.analysis.dispersion.MonteCarloResult
+
+    Raises
+    ------
+    CaseError
+        If ``case`` is invalid or not of a kind that ``dispersion`` applies to.
+    OptionError
+        If a factor is out of its range.
+    """
+    check_dispersion_factors(runs, fpa_deg, density, lift, drag, seed)
+    model = require_command(case, "dispersion")
+    from spaceflight.analysis.dispersion import Dispersions
+    from spaceflight.analysis.dispersion import monte_carlo as _monte_carlo
+
+    spread = Dispersions(math.radians(fpa_deg), density, lift, drag)
+    return _monte_carlo(model, runs, spread, seed, progress=progress)
+
+
+def target(case: CaseLike, **options: Any) -> TargetingResult:
+    """Adjust a case's free guidance parameters to meet its target (IPOPT).
+
+    Parameters
+    ----------
+    case : case argument
+        As for :func:`run`; its kind must support ``target``. With a
+        :class:`LoadedCase` (or a name, path or dict) the targeted case file is returned
+        too (``targeted_raw``).
+    **options
+        Passed to :func:`spaceflight.optimize.targeting.target_case`.
+
+    Returns
+    -------
+    spaceflight.optimize.targeting.TargetingResult
+
+    Raises
+    ------
+    CaseError
+        If ``case`` is invalid or not of a kind that ``target`` applies to.
+    """
+    loaded = read_case(case) if isinstance(case, (str, Path, Mapping)) else case
+    raw = loaded.raw if isinstance(loaded, LoadedCase) else None
+    model = require_command(loaded, "target")
+    from spaceflight.optimize.targeting import target_case
+
+    return target_case(model, raw, **options)

@@ -13,7 +13,9 @@ A case is either a path to a ``.toml`` file or the name of a case shipped in
 
 from __future__ import annotations
 
+import contextlib
 import copy
+import os
 import re
 import tomllib
 from collections.abc import Mapping
@@ -25,7 +27,7 @@ from typing import Any, TypeVar
 from pydantic import BaseModel, ValidationError
 
 from spaceflight.io.case_convert import convert_case_data
-from spaceflight.io.errors import NO_VALUE, CaseError, CaseIssue
+from spaceflight.io.errors import NO_VALUE, CaseError, CaseIssue, OutputError
 from spaceflight.io.kinds import model_class_for
 from spaceflight.io.toml_writer import dumps
 from spaceflight.io.validation import issues_from_validation_error, related
@@ -108,10 +110,41 @@ def list_cases() -> list[tuple[str, str]]:
     return out
 
 
+def _read_text(entry: Any, source: str) -> str:
+    """The text of a case file, or a :class:`CaseError` naming the file."""
+    try:
+        data = entry.read_bytes()
+    except OSError as error:
+        raise CaseError(
+            "", NO_VALUE, f"cannot read the file: {error.strerror or error}", source=source
+        ) from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise CaseError(
+            "",
+            NO_VALUE,
+            f"not a UTF-8 text file (byte 0x{data[error.start]:02x} at offset {error.start}); "
+            "a case file is TOML text",
+            source=source,
+        ) from None
+
+
 def _resolve(name_or_path: str | Path) -> tuple[str, str, Path | None]:
     """Return ``(text, source, path)`` of a case file given by path or shipped name."""
+    if not isinstance(name_or_path, (str, Path)):
+        raise CaseError(
+            "",
+            name_or_path,
+            f"expected a shipped case name, a case-file path or a case dictionary, got "
+            f"{type(name_or_path).__name__}",
+        )
     candidate = Path(name_or_path)
     as_text = str(name_or_path)
+    if not as_text.strip():
+        raise CaseError(
+            "", as_text, "expected a shipped case name or a case-file path, got an empty name"
+        )
     looks_like_path = (
         isinstance(name_or_path, Path)
         or as_text.endswith(".toml")
@@ -119,9 +152,13 @@ def _resolve(name_or_path: str | Path) -> tuple[str, str, Path | None]:
     )
     if not looks_like_path and as_text in shipped_case_names():
         entry = _cases_dir().joinpath(f"{as_text}.toml")
-        return entry.read_text(encoding="utf-8"), f"{as_text}.toml", None
+        return _read_text(entry, f"{as_text}.toml"), f"{as_text}.toml", None
+    if candidate.is_dir():
+        raise CaseError(
+            "", NO_VALUE, "is a directory; give a .toml case file inside it", source=as_text
+        )
     if candidate.is_file():
-        return candidate.read_text(encoding="utf-8"), as_text, candidate
+        return _read_text(candidate, as_text), as_text, candidate
     shipped = ", ".join(shipped_case_names()) or "(none)"
     what = "no such file" if looks_like_path else "not a file and not a shipped case"
     raise CaseError("", NO_VALUE, f"{what}; shipped cases: {shipped}", source=as_text)
@@ -153,7 +190,9 @@ def parse_toml(text: str, source: str = "<string>") -> dict[str, Any]:
         raise CaseError("", NO_VALUE, f"invalid TOML: {error}", source=source) from None
 
 
-def parse_case(data: Mapping[str, Any], source: str = "<dict>") -> BaseModel:
+def parse_case(
+    data: Mapping[str, Any], source: str = "<dict>", case_dir: Path | None = None
+) -> BaseModel:
     """Validate a raw case dictionary and return its case model.
 
     Parameters
@@ -163,6 +202,9 @@ def parse_case(data: Mapping[str, Any], source: str = "<dict>") -> BaseModel:
         dimensional values as quantity strings.
     source : str, optional
         Name of the case file, for error messages.
+    case_dir : pathlib.Path, optional
+        Folder of the case file: data files named in the case are relative to it (the
+        current folder when omitted).
 
     Returns
     -------
@@ -181,11 +223,14 @@ def parse_case(data: Mapping[str, Any], source: str = "<dict>") -> BaseModel:
         model_class = model_class_for(data.get("kind", NO_VALUE))
     except CaseError as error:
         raise error.with_source(source) from None
-    return validate_case(model_class, data, source)
+    return validate_case(model_class, data, source, case_dir)
 
 
 def validate_case(
-    model_class: type[ModelT], data: Mapping[str, Any], source: str = "<dict>"
+    model_class: type[ModelT],
+    data: Mapping[str, Any],
+    source: str = "<dict>",
+    case_dir: Path | None = None,
 ) -> ModelT:
     """Convert the quantities of ``data`` to SI and validate it as ``model_class``.
 
@@ -197,6 +242,9 @@ def validate_case(
         Raw dictionary, dimensional values as quantity strings.
     source : str, optional
         Name of the case file, for error messages.
+    case_dir : pathlib.Path, optional
+        Folder that relative data-file paths are resolved against (validation context
+        ``case_dir``).
 
     Returns
     -------
@@ -215,7 +263,8 @@ def validate_case(
     conversion = convert_case_data(model_class, prepared)
     issues: list[CaseIssue] = list(conversion.issues)
     try:
-        model = model_class.model_validate(conversion.data)
+        context = {"case_dir": None if case_dir is None else str(case_dir)}
+        model = model_class.model_validate(conversion.data, context=context)
     except ValidationError as error:
         reported = [issue.key_path for issue in issues]
         for issue in issues_from_validation_error(
@@ -229,14 +278,14 @@ def validate_case(
     return model  # type: ignore[return-value]
 
 
-def read_case(name_or_path: str | Path) -> LoadedCase:
+def read_case(name_or_path: str | Path | Mapping[str, Any]) -> LoadedCase:
     """Read and validate a case, keeping the raw dictionary for writing it back.
 
     Parameters
     ----------
-    name_or_path : str or pathlib.Path
-        A path to a ``.toml`` case file, or the name of a shipped case
-        (see :func:`list_cases`).
+    name_or_path : str, pathlib.Path or mapping
+        A path to a ``.toml`` case file, the name of a shipped case (see
+        :func:`list_cases`), or a raw case dictionary (as :func:`parse_toml` returns).
 
     Returns
     -------
@@ -246,15 +295,26 @@ def read_case(name_or_path: str | Path) -> LoadedCase:
     Raises
     ------
     CaseError
-        If the file does not exist, is not valid TOML, or does not validate.
+        If the file does not exist, is a directory, is not UTF-8 text, is not valid
+        TOML, or does not validate; the message names the file.
     """
+    if isinstance(name_or_path, Mapping):
+        raw = copy.deepcopy(dict(name_or_path))
+        return LoadedCase(model=parse_case(raw, "<dict>"), raw=raw, source="<dict>")
     text, source, path = _resolve(name_or_path)
     raw = parse_toml(text, source)
-    return LoadedCase(model=parse_case(raw, source), raw=raw, source=source, path=path)
+    # a shipped case's data files lie beside it in the package's cases folder
+    case_dir = Path(str(_cases_dir())) if path is None else Path(path).parent
+    return LoadedCase(
+        model=parse_case(raw, source, case_dir), raw=raw, source=source, path=path
+    )
 
 
-def load_case(name_or_path: str | Path) -> BaseModel:
-    """Read and validate a case by shipped name or file path (see :func:`read_case`)."""
+def load_case(name_or_path: str | Path | Mapping[str, Any]) -> BaseModel:
+    """Read and validate a case by shipped name, file path or raw dictionary.
+
+    See :func:`read_case`; returns only the validated model.
+    """
     return read_case(name_or_path).model
 
 
@@ -353,10 +413,24 @@ def write_case(
     Returns
     -------
     pathlib.Path
-        The file written.
+        The file written (through a temporary name renamed into place).
+
+    Raises
+    ------
+    OutputError
+        If the file cannot be written (its folder is a file, not writable, disk full).
     """
     target = Path(path)
     text = case_to_toml(raw, overrides)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    target.write_text(text, encoding="utf-8")
+    staging = target.with_name(f".{target.name}.{os.getpid()}.tmp")
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        staging.write_text(text, encoding="utf-8")
+        os.replace(staging, target)
+    except OSError as error:
+        with contextlib.suppress(OSError):
+            staging.unlink()
+        raise OutputError(
+            str(target), f"cannot be written: {error.strerror or error}", what="case file"
+        ) from None
     return target

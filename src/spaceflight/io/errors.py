@@ -9,6 +9,20 @@ issue, for example::
 
 The command-line interface prints that message and exits with status 2, without a
 traceback.
+
+Exception types
+---------------
+Every error the package raises on purpose derives from :class:`SpaceflightError`:
+
+:class:`CaseError` (also a :class:`ValueError`)
+    A case file, case dictionary or case argument is invalid; names the key path, the
+    value given and what is allowed.
+:class:`OptionError` (also a :class:`ValueError`)
+    A command-line option or keyword argument is out of its range; names the option,
+    the value and what is allowed.
+:class:`OutputError` (also an :class:`OSError`)
+    An output folder cannot be used (a file, not writable, busy with another run) or
+    writing into it failed (disk full); names the folder and the cause.
 """
 
 from __future__ import annotations
@@ -17,7 +31,15 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["NO_VALUE", "CaseError", "CaseIssue", "format_key_path"]
+__all__ = [
+    "NO_VALUE",
+    "CaseError",
+    "CaseIssue",
+    "OptionError",
+    "OutputError",
+    "SpaceflightError",
+    "format_key_path",
+]
 
 
 class _NoValue:
@@ -90,7 +112,11 @@ class CaseIssue:
         return f"{head}: {self.expected}" if head else self.expected
 
 
-class CaseError(ValueError):
+class SpaceflightError(Exception):
+    """Base of the errors that ``spaceflight`` raises on purpose (bad input, bad folder)."""
+
+
+class CaseError(SpaceflightError, ValueError):
     """A case file (or case dictionary) is invalid.
 
     Parameters
@@ -168,3 +194,52 @@ class CaseError(ValueError):
         lines = [f"{prefix}{len(self.issues)} errors"]
         lines += [f"  {issue.describe()}" for issue in self.issues]
         return "\n".join(lines)
+
+
+class OptionError(SpaceflightError, ValueError):
+    """A command-line option or function argument is outside what is allowed.
+
+    Parameters
+    ----------
+    option : str
+        The option or argument name (``"--density"``, ``"runs"``).
+    value : Any
+        The value given.
+    expected : str
+        What is allowed (``"a number in [0, 1)"``).
+    """
+
+    def __init__(self, option: str, value: Any, expected: str) -> None:
+        self.option = option
+        self.value = value
+        self.expected = expected
+        super().__init__(f"{option} = {_short_repr(value)}: {expected}")
+
+
+class OutputError(SpaceflightError, OSError):
+    """An output folder cannot be used, or writing the result files into it failed.
+
+    Parameters
+    ----------
+    path : str
+        The output folder as given.
+    problem : str
+        What is wrong and what to do (``"is a file, not a folder"``).
+    usage : bool, optional
+        True when the folder itself is unusable (a file, not writable, busy: an input
+        error, exit status 2); False when writing failed part-way (disk full: exit 1).
+    what : str, optional
+        What ``path`` is, for the message (``"output folder"``, ``"case file"``).
+    """
+
+    def __init__(
+        self, path: str, problem: str, usage: bool = True, what: str = "output folder"
+    ) -> None:
+        self.path = path
+        self.problem = problem
+        self.usage = usage
+        self.what = what
+        super().__init__(f"{what} {path!r}: {problem}")
+
+    def __str__(self) -> str:
+        return f"{self.what} {self.path!r}: {self.problem}"

@@ -14,7 +14,13 @@ File formats
 ``summary.json``
     ``result.summary`` indented by two spaces, strict JSON (RFC 8259): NumPy scalars and
     arrays become plain numbers and lists, and NaN or +/-infinity (which JSON cannot
-    represent) become ``null``.
+    represent) become ``null``. Its ``"files"`` key lists the files of the same run
+    (``["trajectory.csv", "plots/altitude.png", ...]``), relative to the folder.
+
+Writing goes through :class:`~spaceflight.io.outdir.OutputFolder`: each file is
+written under a staging name and renamed into place, ``summary.json`` last, under a
+lock on the folder; an earlier run's files are cleared, and a failure part-way leaves
+the folder as it was.
 """
 
 from __future__ import annotations
@@ -26,6 +32,9 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import pandas as pd
+
+from spaceflight.io.errors import OutputError
+from spaceflight.io.outdir import OutputFolder
 
 if TYPE_CHECKING:
     from spaceflight.simulate.result import Result
@@ -39,6 +48,8 @@ __all__ = [
     "json_safe",
     "read_summary",
     "read_trajectory",
+    "stage_trajectory",
+    "summary_text",
     "write_result",
 ]
 
@@ -85,6 +96,55 @@ def json_safe(value: Any) -> Any:
     )
 
 
+def stage_trajectory(result: Result, folder: OutputFolder) -> list[str]:
+    """Write ``trajectory.csv`` (and ``bodies/NAME.csv``) into ``folder``'s staging area.
+
+    Parameters
+    ----------
+    result : spaceflight.simulate.result.Result
+        The run's result; a ``bodies`` attribute, when present, maps each spawned
+        body's name to its trajectory DataFrame.
+    folder : OutputFolder
+        An entered output folder.
+
+    Returns
+    -------
+    list of str
+        The relative names written.
+
+    Raises
+    ------
+    OutputError
+        If writing fails (disk full, I/O error); nothing is moved into place.
+    """
+    frames = {TRAJECTORY_FILE: result.trajectory}
+    for name, frame in dict(getattr(result, "bodies", None) or {}).items():
+        frames[f"bodies/{name}.csv"] = frame
+    for name, frame in frames.items():
+        try:
+            frame.to_csv(folder.stage(name), index=False)
+        except OSError as error:
+            raise OutputError(
+                str(folder.path), f"writing {name} failed: {error.strerror or error}", usage=False
+            ) from None
+    return list(frames)
+
+
+def summary_text(result: Result, files: list[str]) -> str:
+    """The ``summary.json`` text of ``result``, listing the run's other ``files``.
+
+    Raises
+    ------
+    ValueError
+        If the summary holds a value JSON cannot represent.
+    """
+    summary = dict(result.summary)
+    if result.failure is not None and "failure" not in summary:
+        summary["failure"] = result.failure
+    summary["files"] = sorted(files)
+    return json.dumps(json_safe(summary), indent=2, allow_nan=False) + "\n"
+
+
 def write_result(result: Result, out_dir: Path | str) -> dict[str, Path]:
     """Write a run's ``trajectory.csv`` and ``summary.json`` into ``out_dir``.
 
@@ -95,8 +155,8 @@ def write_result(result: Result, out_dir: Path | str) -> dict[str, Path]:
         trajectory holds the samples computed before the failure, and ``"failure"`` is
         added to the written summary when ``result.summary`` lacks it.
     out_dir : pathlib.Path or str
-        Output directory; created (with its parents) when missing. Existing files of
-        the same names are overwritten.
+        Output directory; created (with its parents) when missing. The files of an
+        earlier run there (figures included) are replaced.
 
     Returns
     -------
@@ -105,24 +165,16 @@ def write_result(result: Result, out_dir: Path | str) -> dict[str, Path]:
 
     Raises
     ------
+    OutputError
+        If ``out_dir`` is a file, not writable, busy with another run, or writing fails.
     ValueError
-        If ``out_dir`` exists and is not a directory, or the summary holds a value JSON
-        cannot represent.
+        If the summary holds a value JSON cannot represent.
     """
-    out_path = Path(out_dir)
-    if out_path.exists() and not out_path.is_dir():
-        raise ValueError(f"out_dir={str(out_path)!r} exists and is not a directory")
-    summary = dict(result.summary)
-    if result.failure is not None and "failure" not in summary:
-        summary["failure"] = result.failure
-    text = json.dumps(json_safe(summary), indent=2, allow_nan=False) + "\n"
-
-    out_path.mkdir(parents=True, exist_ok=True)
-    trajectory_path = out_path / TRAJECTORY_FILE
-    summary_path = out_path / SUMMARY_FILE
-    result.trajectory.to_csv(trajectory_path, index=False)
-    summary_path.write_text(text, encoding="utf-8")
-    return {"trajectory": trajectory_path, "summary": summary_path}
+    with OutputFolder(out_dir) as folder:
+        written = stage_trajectory(result, folder)
+        text = summary_text(result, written)
+        paths = folder.commit(text)
+    return {"trajectory": paths[TRAJECTORY_FILE], "summary": paths[SUMMARY_FILE]}
 
 
 def read_summary(path: Path | str) -> dict[str, Any]:

@@ -1,0 +1,230 @@
+"""The commands of ``spaceflight``: each returns its exit status.
+
+Each command claims its output folder (:class:`~spaceflight.io.outdir.OutputFolder`)
+before doing any work, so a busy or unusable ``--out`` is refused at once, and writes
+every file through it (staged, renamed into place, ``summary.json`` last).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import sys
+from pathlib import Path
+from typing import Any
+
+from spaceflight.cli.status import EXIT_FAILURE, EXIT_OK
+
+__all__ = ["cmd_cases", "cmd_dispersion", "cmd_run", "cmd_target"]
+
+#: Unit of each targeting margin (limit minus peak), by constraint name.
+_MARGIN_UNITS = {"heat_flux": "W/m^2", "dynamic_pressure": "Pa", "load_factor": "g"}
+
+
+def _console(stderr: bool = False) -> Any:
+    from rich.console import Console
+
+    return Console(stderr=stderr, highlight=False)
+
+
+def error(message: str) -> None:
+    """Print ``error: message`` on stderr."""
+    print(f"error: {message}", file=sys.stderr)
+
+
+def _out_dir(args: argparse.Namespace, case: Any, suffix: str = "") -> Path:
+    """``--out`` as given, else ``out/NAME[suffix]``."""
+    if args.out is not None:
+        return Path(args.out)
+    name = re.sub(r"[^\w.-]+", "-", str(getattr(case, "name", "case"))).strip("-") or "case"
+    return Path("out") / (name + suffix)
+
+
+def _plural(count: int, word: str) -> str:
+    return f"{count} {word}" if count == 1 else f"{count} {word}s"
+
+
+def _print_written(console: Any, outputs: Any, out_dir: Path) -> None:
+    files = ", ".join(str(p) for p in outputs.files.values())
+    figures = (
+        f" and {_plural(len(outputs.plots), 'figure')} in {out_dir / 'plots'}"
+        if outputs.plots
+        else ""
+    )
+    console.print(f"wrote {files}{figures}", soft_wrap=True)
+
+
+def _report_failure(result: Any) -> int:
+    if result.failure is None:
+        return EXIT_OK
+    error(f"physics failure: {result.failure}")
+    return EXIT_FAILURE
+
+
+def cmd_cases() -> int:
+    """``spaceflight cases``: the shipped cases and their descriptions."""
+    from spaceflight.cli.report import print_cases
+    from spaceflight.io.casefile import list_cases
+
+    print_cases(_console(), list_cases())
+    return EXIT_OK
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    """``spaceflight run CASE``: run, print the summary, write the outputs."""
+    from spaceflight.api import kind_for, open_output, read_case, run, write_outputs
+    from spaceflight.cli.report import print_summary
+
+    loaded = read_case(args.case)
+    kind_for(loaded)
+    out_dir = _out_dir(args, loaded.model)
+    with open_output(out_dir) as folder:
+        result = run(loaded, progress=sys.stderr.isatty())
+        console = _console()
+        print_summary(console, result.summary, getattr(loaded.model, "kind", ""))
+        outputs = write_outputs(result, folder, plots=not args.no_plots)
+    _print_written(console, outputs, out_dir)
+    return _report_failure(result)
+
+
+def _parameter_rows(parameters: dict[str, float]) -> list[tuple[str, str]]:
+    """Targeted parameters with units: angles in degrees, scale factors bare."""
+    import math
+
+    rows = []
+    for name, value in parameters.items():
+        if name.endswith("_scale"):
+            rows.append((name, f"{value:.6g}"))
+        else:
+            rows.append((name, f"{math.degrees(value):.6g} deg"))
+    return rows
+
+
+def cmd_target(args: argparse.Namespace) -> int:
+    """``spaceflight target CASE``: solve, re-simulate, print and write."""
+    from spaceflight.api import open_output, read_case, require_command, target, write_outputs
+    from spaceflight.cli.report import print_mapping, print_summary
+    from spaceflight.io.casefile import write_case
+
+    loaded = read_case(args.case)
+    require_command(loaded, "target")
+    out_dir = _out_dir(args, loaded.model, "-targeted")
+    console = _console()
+    with open_output(out_dir) as folder:
+        outcome = target(loaded)
+        status = "[green]converged[/green]" if outcome.converged else "[red]did not converge[/red]"
+        console.print(f"[bold]targeting {getattr(loaded.model, 'name', '')}: {status}[/bold]")
+        details = [
+            f"{k} {getattr(outcome, k)}"
+            for k in ("status", "iterations")
+            if getattr(outcome, k, "")
+        ]
+        if details:
+            console.print(", ".join(details), markup=False)
+        print_mapping(console, "parameters", _parameter_rows(dict(outcome.parameters)))
+        print_mapping(console, "miss (achieved - target)", dict(outcome.miss).items())
+        margins = [
+            (f"{name} [{_MARGIN_UNITS.get(name, 'SI')}]", value)
+            for name, value in dict(outcome.margins).items()
+        ]
+        print_mapping(console, "margins (limit - peak)", margins)
+        exit_status = EXIT_OK if outcome.converged else EXIT_FAILURE
+        if outcome.result is not None:
+            print_summary(console, outcome.result.summary, getattr(loaded.model, "kind", ""))
+            outputs = write_outputs(outcome.result, folder, plots=not args.no_plots)
+            _print_written(console, outputs, out_dir)
+            exit_status = max(exit_status, _report_failure(outcome.result))
+    if args.write_case is not None:
+        if outcome.targeted_raw is None:
+            error("targeting returned no case to write; --write-case ignored")
+            return max(exit_status, EXIT_FAILURE)
+        path = write_case(args.write_case, outcome.targeted_raw)
+        console.print(f"wrote the targeted case to {path}", soft_wrap=True)
+    return exit_status
+
+
+def _dispersion_summary(args: argparse.Namespace, name: str, mc: Any, files: list[str]) -> str:
+    stats = mc.statistics()
+    columns = [c for c in ("end_time_s", "mach", "max_heat_flux_W_m2", "max_dynamic_pressure_Pa")
+               if c in stats.index]
+    summary = {
+        "case": name,
+        "runs": args.runs,
+        "seed": args.seed,
+        "dispersions": {
+            "fpa_deg": args.fpa_deg, "density": args.density,
+            "lift": args.lift, "drag": args.drag,
+        },
+        "failed_runs": int(mc.runs["failure"].notna().sum()),
+        "statistics": {
+            col: {k: float(stats.loc[col, k]) for k in ("mean", "std", "min", "max")}
+            for col in columns
+        },
+        "files": sorted(files),
+    }
+    from spaceflight.io.results import json_safe
+
+    return json.dumps(json_safe(summary), indent=2, allow_nan=False) + "\n"
+
+
+def cmd_dispersion(args: argparse.Namespace) -> int:
+    """``spaceflight dispersion CASE``: Monte Carlo batch, statistics and figures."""
+    from spaceflight.api import monte_carlo, open_output, read_case, require_command
+    from spaceflight.cli.report import print_mapping
+
+    loaded = read_case(args.case)
+    model = require_command(loaded, "dispersion")
+    out_dir = _out_dir(args, model, "-dispersion")
+    console = _console()
+    factors = dict(
+        runs=args.runs, fpa_deg=args.fpa_deg, density=args.density,
+        lift=args.lift, drag=args.drag, seed=args.seed,
+    )
+    with open_output(out_dir) as folder:
+        if sys.stderr.isatty():
+            from rich.progress import Progress
+
+            with Progress(console=_console(stderr=True), transient=True) as bar:
+                task = bar.add_task("runs finished", total=args.runs)
+                mc = monte_carlo(
+                    loaded, **factors,
+                    progress=lambda done, total: bar.update(task, completed=done),
+                )
+        else:
+            mc = monte_carlo(loaded, **factors)
+        stats = mc.statistics()
+        rows = [
+            (
+                f"{col} mean / std / min / max",
+                f"{stats.loc[col, 'mean']:.6g} / {stats.loc[col, 'std']:.3g} / "
+                f"{stats.loc[col, 'min']:.6g} / {stats.loc[col, 'max']:.6g}",
+            )
+            for col in ("end_time_s", "mach", "max_heat_flux_W_m2", "max_dynamic_pressure_Pa")
+        ]
+        print_mapping(console, f"{args.runs} runs of {model.name}", rows)
+        _stage_dispersion(folder, mc, model.name, plots=not args.no_plots, limits=model.constraints)
+        files = folder.staged_files()
+        written = folder.commit(_dispersion_summary(args, model.name, mc, files))
+    console.print(f"wrote {', '.join(str(p) for p in written.values())}", soft_wrap=True)
+    failed = int(mc.runs["failure"].notna().sum())
+    if failed:
+        error(f"{failed} of {args.runs} runs ended in a physics failure (see runs.csv)")
+        return EXIT_FAILURE
+    return EXIT_OK
+
+
+def _stage_dispersion(folder: Any, mc: Any, name: str, plots: bool, limits: Any = None) -> None:
+    from spaceflight.io.errors import OutputError
+
+    try:
+        mc.runs.to_csv(folder.stage("runs.csv"), index=False)
+        mc.statistics().to_csv(folder.stage("statistics.csv"))
+    except OSError as failure:
+        raise OutputError(
+            str(folder.path), f"writing failed: {failure.strerror or failure}", usage=False
+        ) from None
+    if plots:
+        from spaceflight.plots.dispersion import plot_dispersion
+
+        plot_dispersion(mc.runs, name, folder.staging, constraints=limits)
