@@ -13,8 +13,18 @@ hermes
 heating
     Stagnation-point convective heat flux (seed power law, Sutton-Graves, Chapman) and
     the radiative-equilibrium wall temperature.
+coefficients
+    :class:`~spaceflight.vehicle.coefficients.AeroCoefficients`: the lift/drag adapter of
+    the point mass over a table (Mach and/or angle of attack, CL/CD or CA/CN), a CSV file
+    (:func:`~spaceflight.vehicle.coefficients.aero_from_csv`) or constants.
+data_files
+    :func:`~spaceflight.vehicle.data_files.read_grid_csv`: long-format CSV tables with
+    unit-suffixed headers, read to SI; :class:`~spaceflight.vehicle.data_files.DataFileError`.
 propulsion
     Rocket thrust with nozzle-exit pressure and throttle.
+thrust_curve
+    :class:`~spaceflight.vehicle.thrust_curve.ThrustCurve`: rocket motors with constant or
+    tabulated (time, altitude, pressure) thrust and specific impulse, from CSV.
 mass_properties
     Mass properties from components (owned by the attitude work).
 

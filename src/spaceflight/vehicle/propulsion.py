@@ -39,9 +39,11 @@ import numpy.typing as npt
 
 __all__ = [
     "STANDARD_GRAVITY",
+    "SEA_LEVEL_PRESSURE",
     "PropulsionModel",
     "RocketEngine",
     "rocket_thrust",
+    "thrust_equation",
     "rocket_function",
     "evaluate_rocket",
 ]
@@ -50,6 +52,9 @@ Expression = Any  # casadi.SX, casadi.MX, casadi.DM or float
 
 #: Standard gravity used in the definition of specific impulse, [m/s^2].
 STANDARD_GRAVITY: float = 9.80665
+
+#: Sea-level standard pressure (US76 / ISA), [Pa].
+SEA_LEVEL_PRESSURE: float = 101_325.0
 
 
 @runtime_checkable
@@ -108,7 +113,7 @@ class RocketEngine:
         sea_level_thrust: float,
         vacuum_specific_impulse: float,
         nozzle_exit_area: float,
-        sea_level_pressure: float = 101_325.0,
+        sea_level_pressure: float = SEA_LEVEL_PRESSURE,
         **kwargs: Any,
     ) -> RocketEngine:
         """Engine from its sea-level thrust: :math:`T_{vac} = T_{SL} + p_{SL} A_e`.
@@ -174,10 +179,52 @@ def rocket_thrust(
     Sutton & Biblarz, *Rocket Propulsion Elements*, 9th ed., 2017, sec. 2.3 (thrust
     equation :math:`T = \\dot m v_2 + (p_2 - p_3) A_2`).
     """
-    mass_flow_rate = throttle * engine.max_mass_flow_rate
+    return thrust_equation(
+        engine.vacuum_thrust,
+        engine.vacuum_specific_impulse,
+        engine.nozzle_exit_area,
+        throttle,
+        ambient_pressure,
+    )
+
+
+def thrust_equation(
+    vacuum_thrust: Expression,
+    vacuum_specific_impulse: Expression,
+    nozzle_exit_area: float,
+    throttle: Expression,
+    ambient_pressure: Expression,
+) -> tuple[Expression, Expression]:
+    """The rocket thrust equation on full-throttle vacuum data (constants or expressions).
+
+    The one implementation behind :func:`rocket_thrust` (constant engine data) and the
+    tabulated motors of :mod:`spaceflight.vehicle.thrust_curve` (data interpolated in
+    time, altitude or pressure).
+
+    Parameters
+    ----------
+    vacuum_thrust : casadi.SX, casadi.MX or float
+        Full-throttle vacuum thrust :math:`T_{vac}`, [N].
+    vacuum_specific_impulse : casadi.SX, casadi.MX or float
+        Vacuum specific impulse :math:`I_{sp,vac}`, [s], > 0.
+    nozzle_exit_area : float
+        :math:`A_e`, [m^2].
+    throttle : casadi.SX, casadi.MX or float
+        :math:`\\eta`, fraction of the full-throttle mass flow, [-].
+    ambient_pressure : casadi.SX, casadi.MX or float
+        :math:`p_a`, [Pa].
+
+    Returns
+    -------
+    thrust, mass_flow_rate : expression
+        [N] and [kg/s], see the Notes of :func:`rocket_thrust`.
+    """
+    mass_flow_rate = throttle * (
+        vacuum_thrust / (STANDARD_GRAVITY * vacuum_specific_impulse)
+    )
     thrust = (
-        mass_flow_rate * STANDARD_GRAVITY * engine.vacuum_specific_impulse
-        - ambient_pressure * engine.nozzle_exit_area
+        mass_flow_rate * STANDARD_GRAVITY * vacuum_specific_impulse
+        - ambient_pressure * nozzle_exit_area
     )
     return thrust, mass_flow_rate
 
