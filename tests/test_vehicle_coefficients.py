@@ -169,3 +169,12 @@ def test_bad_constants() -> None:
         AeroCoefficients.constant(CD=float("nan"))
     with pytest.raises(ValueError, match="none given"):
         AeroCoefficients.constant()
+
+
+def test_with_options_changes_the_table_modes(tmp_path: Path) -> None:
+    aero = aero_from_csv(_csv(tmp_path, TABLE_2D), ("CL", "CD"))
+    strict = aero.with_options(out_of_range="error")
+    assert strict.out_of_range == "error" and aero.out_of_range == "clamp"
+    assert strict.limit_names() == aero.limit_names()
+    drag = AeroCoefficients.constant(CD=0.3)
+    assert drag.with_options(out_of_range="error") is drag

@@ -34,7 +34,8 @@ eqs. (1.1)-(1.2): :math:`L = N\\cos\\alpha - A\\sin\\alpha`,
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from functools import lru_cache
 from os import PathLike
 from typing import Any
 
@@ -45,7 +46,13 @@ import numpy.typing as npt
 from spaceflight.vehicle.aero import AeroTable, Interpolation, OutOfRange, RangeReport
 from spaceflight.vehicle.data_files import DataFileError, read_grid_csv
 
-__all__ = ["AeroCoefficients", "aero_from_csv", "lift_drag_from_body", "FLIGHT_AXES"]
+__all__ = [
+    "AeroCoefficients",
+    "aero_from_csv",
+    "coefficients_function",
+    "lift_drag_from_body",
+    "FLIGHT_AXES",
+]
 
 Expression = Any  # casadi.SX, casadi.MX, casadi.DM or float
 
@@ -208,6 +215,19 @@ class AeroCoefficients:
         """Declared ``{axis: (lower, upper)}`` range, SI units (empty for constants)."""
         return {} if self.table is None else self.table.limits
 
+    def with_options(
+        self,
+        interpolation: Interpolation | None = None,
+        out_of_range: OutOfRange | None = None,
+    ) -> AeroCoefficients:
+        """Copy with the table's interpolation and/or out-of-range mode changed.
+
+        Constants have neither; they are returned unchanged.
+        """
+        if self.table is None:
+            return self
+        return replace(self, table=self.table.with_options(interpolation, out_of_range))
+
     def _inputs(self, mach: Any, angle_of_attack: Any) -> list[Any]:
         given = {"mach": mach, "angle_of_attack": angle_of_attack}
         return [given[a] for a in self.axes]
@@ -249,16 +269,13 @@ class AeroCoefficients:
     def evaluate(
         self, mach: npt.ArrayLike, angle_of_attack: npt.ArrayLike
     ) -> dict[str, np.ndarray]:
-        """Numeric ``CL``, ``CD`` on broadcast arrays (calls the same expressions)."""
+        """Numeric ``CL``, ``CD`` on broadcast arrays (calls :func:`coefficients_function`)."""
         m, a = np.broadcast_arrays(
             np.asarray(mach, dtype=float), np.asarray(angle_of_attack, dtype=float)
         )
-        ms, al = ca.SX.sym("mach"), ca.SX.sym("angle_of_attack")
-        c = self.expressions(ms, al)
-        fun = ca.Function("aero_coefficients", [ms, al], [ca.SX(c["CL"]), ca.SX(c["CD"])])
         if m.size == 0:
             return {"CL": np.zeros(m.shape), "CD": np.zeros(m.shape)}
-        cl, cd = fun(m.reshape(1, -1), a.reshape(1, -1))
+        cl, cd = coefficients_function(self)(m.reshape(1, -1), a.reshape(1, -1))
         return {
             "CL": np.asarray(cl, dtype=float).reshape(m.shape),
             "CD": np.asarray(cd, dtype=float).reshape(m.shape),
@@ -296,6 +313,17 @@ class AeroCoefficients:
         if self.table is None:
             return RangeReport(out_of_range="clamp")
         return self.table.check_range(*self._inputs(mach, angle_of_attack), time=time)
+
+
+@lru_cache(maxsize=64)
+def coefficients_function(aero: AeroCoefficients) -> ca.Function:
+    """Cached ``casadi.Function`` ``(mach [-], angle_of_attack [rad]) -> (CL, CD)``."""
+    mach, alpha = ca.SX.sym("mach"), ca.SX.sym("angle_of_attack")
+    c = aero.expressions(mach, alpha)
+    return ca.Function(
+        "aero_coefficients", [mach, alpha], [ca.SX(c["CL"]), ca.SX(c["CD"])],
+        ["mach", "angle_of_attack"], ["CL", "CD"],
+    )
 
 
 def aero_from_csv(

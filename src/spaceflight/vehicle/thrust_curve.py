@@ -203,6 +203,13 @@ class ThrustCurve:
         **kwargs
             Other :class:`ThrustCurve` parameters (``variable``, ``grid``, ...).
 
+        Notes
+        -----
+        Where a sea-level curve tails off to zero, the vacuum thrust stays at
+        :math:`p_{SL} A_e` and so does the mass flow it implies (the fixed-nozzle model
+        does not hold for a nozzle at the end of its burn); use ``nozzle_exit_area = 0``
+        for a static-test curve whose exit area is unknown.
+
         References
         ----------
         Sutton & Biblarz 2017, sec. 3.3.
