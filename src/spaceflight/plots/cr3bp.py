@@ -50,8 +50,11 @@ def plot_cr3bp(result: Result, out_dir: Path) -> list[Path]:
     traj = result.trajectory
     curves = []
     linear = _series(traj, "")
-    label_main = "halo (CR3BP)" if result.extras.get("model") == "halo" else (
-        "linear model" if "nonlinear_x_km" in traj else str(result.extras.get("model", "")))
+    label_main = (
+        "halo (CR3BP)"
+        if result.extras.get("model") == "halo"
+        else ("linear model" if "nonlinear_x_km" in traj else str(result.extras.get("model", "")))
+    )
     if linear is not None:
         curves.append((linear, label_main, TRAJECTORY_COLOR, "-"))
     nonlinear = _series(traj, "nonlinear_")
@@ -59,8 +62,9 @@ def plot_cr3bp(result: Result, out_dir: Path) -> list[Path]:
         curves.append((nonlinear, "nonlinear CR3BP", SECOND_COLOR, "--"))
     paths = [_draw(result, curves[:1], Path(out_dir) / "plots" / "orbit_views.png")]
     if len(curves) > 1:
-        paths.append(_draw(result, curves,
-                           Path(out_dir) / "plots" / "orbit_views_linear_vs_nonlinear.png"))
+        paths.append(
+            _draw(result, curves, Path(out_dir) / "plots" / "orbit_views_linear_vs_nonlinear.png")
+        )
     return paths
 
 
@@ -74,7 +78,7 @@ def _draw(result: Result, curves: list, path: Path) -> Path:  # type: ignore[typ
         ax3d = figure.add_subplot(2, 2, 4, projection="3d")
         views = ((0, 1, axes[0]), (0, 2, axes[1]), (1, 2, axes[2]))
         names = "xyz"
-        for (i, j, ax) in views:
+        for i, j, ax in views:
             for data, label, color, style in curves:
                 ax.plot(data[i], data[j], style, color=color, label=label, linewidth=1.2)
                 ax.plot(data[i][0], data[j][0], "o", color=color, markersize=4)
@@ -92,7 +96,6 @@ def _draw(result: Result, curves: list, path: Path) -> Path:  # type: ignore[typ
         if len(curves) > 1:
             axes[0].legend(loc="best")
         days = traj["time_s"].iloc[-1] / 86400.0
-        figure.suptitle(f"{result.case_name}: rotating frame, origin at {point}, "
-                        f"{days:.0f} days")
+        figure.suptitle(f"{result.case_name}: rotating frame, origin at {point}, {days:.0f} days")
         save_figure(figure, path)
     return path

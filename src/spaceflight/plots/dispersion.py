@@ -3,14 +3,44 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
+import numpy as np
 import pandas as pd
 
 from spaceflight.plots.groundtrack import draw_coastlines
-from spaceflight.plots.style import add_footnote, figure_style, new_figure, save_figure
+from spaceflight.plots.style import (
+    LIMIT_COLOR,
+    add_footnote,
+    figure_style,
+    new_figure,
+    save_figure,
+)
+
+#: Histogram panels: per-run column, axis label, display unit, factor from SI, and the
+#: constraint (attribute of the case's ``constraints`` section, SI) drawn as a limit.
+PEAK_PANELS: tuple[tuple[str, str, str, float, str | None], ...] = (
+    ("end_time_s", "End time [s]", "s", 1.0, None),
+    ("max_heat_flux_W_m2", r"Peak heat flux [kW/m$^2$]", r"kW/m$^2$", 1e-3, "heat_flux"),
+    ("max_dynamic_pressure_Pa", "Peak dynamic pressure [kPa]", "kPa", 1e-3, "dynamic_pressure"),
+)
 
 
-def plot_dispersion(runs: pd.DataFrame, case_name: str, out_dir: Path) -> list[Path]:
+def _limit(constraints: Any, name: str | None) -> float | None:
+    """The SI limit ``name`` of a constraints section (object or mapping), or None."""
+    if constraints is None or name is None:
+        return None
+    value = (
+        constraints.get(name) if isinstance(constraints, dict) else getattr(constraints, name, None)
+    )
+    if isinstance(value, (int, float)) and np.isfinite(value):
+        return float(value)
+    return None
+
+
+def plot_dispersion(
+    runs: pd.DataFrame, case_name: str, out_dir: Path, constraints: Any = None
+) -> list[Path]:
     """Write ``out_dir/plots/dispersion_endpoints.png`` and ``dispersion_peaks.png``.
 
     Parameters
@@ -23,12 +53,18 @@ def plot_dispersion(runs: pd.DataFrame, case_name: str, out_dir: Path) -> list[P
         Used in the titles.
     out_dir : pathlib.Path
         Run folder; the figures go to its ``plots`` sub-folder.
+    constraints : object or dict, optional
+        The case's ``constraints`` section (attributes or keys ``heat_flux`` [W/m^2] and
+        ``dynamic_pressure`` [Pa], None when not set); each limit given is drawn on its
+        peak histogram, with the number of runs above it.
 
     Returns
     -------
     list of pathlib.Path
         The PNG files written.
     """
+    from matplotlib.ticker import MaxNLocator
+
     plots = Path(out_dir) / "plots"
     written = []
     with figure_style():
@@ -58,21 +94,26 @@ def plot_dispersion(runs: pd.DataFrame, case_name: str, out_dir: Path) -> list[P
         add_footnote(figure, "Made with Natural Earth.")
         written.append(save_figure(figure, plots / "dispersion_endpoints.png"))
 
-        figure, axes = new_figure(1, 3, figsize=(11.0, 3.6), margins=None)
-        for ax, (column, label, scale) in zip(
-            axes,
-            (
-                ("end_time_s", "End time [s]", 1.0),
-                ("max_heat_flux_W_m2", "Peak heat flux [kW/m^2]", 1e-3),
-                ("max_dynamic_pressure_Pa", "Peak dynamic pressure [kPa]", 1e-3),
-            ),
-            strict=True,
-        ):
-            ax.hist(runs[column] * scale, bins=30, color="tab:blue", alpha=0.8)
-            ax.axvline(runs[column].iloc[0] * scale, color="tab:red", ls="--", label="nominal")
+        figure, axes = new_figure(1, 3, figsize=(11.0, 4.0), margins=None)
+        for ax, (column, label, unit, scale, constraint) in zip(axes, PEAK_PANELS, strict=True):
+            shown = runs[column].to_numpy(dtype=float) * scale
+            ax.hist(shown[np.isfinite(shown)], bins=30, color="tab:blue", alpha=0.8)
+            ax.axvline(shown[0], color="tab:red", ls="--", label="nominal")
+            limit = _limit(constraints, constraint)
+            if limit is not None:
+                above = int(np.sum(shown > limit * scale))
+                ax.axvline(limit * scale, color=LIMIT_COLOR, lw=1.6, label="constraint limit")
+                ax.set_title(
+                    f"limit {limit * scale:.4g} {unit}: {above} of {len(shown)} runs above",
+                    fontsize=9.0,
+                )
             ax.set_xlabel(label)
+            ax.yaxis.set_major_locator(MaxNLocator(integer=True))
         axes[0].set_ylabel("Runs")
-        axes[0].legend(loc="best")
+        handles, labels = axes[-1].get_legend_handles_labels()
+        if len(handles) < 2:
+            handles, labels = axes[0].get_legend_handles_labels()
+        figure.legend(handles, labels, loc="outside lower center", ncols=len(handles))
         figure.suptitle(f"{case_name}: {len(runs)} dispersed runs")
         written.append(save_figure(figure, plots / "dispersion_peaks.png"))
     return written

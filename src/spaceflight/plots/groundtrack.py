@@ -264,19 +264,21 @@ def _mark_events(axes: Axes, trajectory: pd.DataFrame, events: Sequence[Mapping[
     """Put a small labelled marker on the track at each event time."""
     if "time_s" not in trajectory.columns or not len(trajectory):
         return
+    from spaceflight.plots.annotate import event_groups
+
     time_s = trajectory["time_s"].to_numpy(dtype=float)
     longitude = trajectory["longitude_deg"].to_numpy(dtype=float)
     latitude = trajectory["latitude_deg"].to_numpy(dtype=float)
-    for event in events:
-        event_time = event.get("time_s")
-        if not isinstance(event_time, (int, float)) or not time_s[0] <= event_time <= time_s[-1]:
+    # events close in time share a point on the map: one marker, one label
+    for event_time, name in event_groups(events, 0.01 * float(time_s[-1] - time_s[0])):
+        if not time_s[0] <= event_time <= time_s[-1]:
             continue
         index = int(np.clip(np.searchsorted(time_s, event_time), 0, time_s.size - 1))
         lon = float(wrap_longitude_deg(longitude[index]))
         axes.plot(lon, latitude[index], "^", color="0.2", ms=5, zorder=4)
         east_half = lon > 90.0  # label to the left near the right edge
         axes.annotate(
-            str(event.get("name", "")),
+            name,
             (lon, latitude[index]),
             fontsize=7,
             xytext=(-3 if east_half else 3, 3),

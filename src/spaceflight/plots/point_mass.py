@@ -113,19 +113,22 @@ def _plot_time_series(
     """Write one PNG per spec, reusing one figure (the axes, ticks and event marks are
     built once; only the quantity's artists change), which is ~30 % faster than a new
     figure per quantity."""
+    from spaceflight.plots.annotate import add_events, annotate_peak
     from spaceflight.plots.style import (
         LIMIT_COLOR,
+        TITLE_ROOM_PT,
         TRAJECTORY_COLOR,
-        add_events,
         add_footnote,
         new_figure,
+        reserve_top,
         save_figure,
     )
 
     time_s = trajectory["time_s"].to_numpy(dtype=float)
     figure, axes = new_figure()
-    _time_axis(axes, time_s)  # first: the event labels are spaced on the time axis
-    add_events(axes, events)
+    _time_axis(axes, time_s)  # first: the event labels are placed on the time axis
+    labels_pt = add_events(axes, events)
+    reserve_top(figure, TITLE_ROOM_PT + labels_pt)
     if failure:
         add_footnote(figure, _failure_note(failure))
     written: list[Path] = []
@@ -151,17 +154,18 @@ def _plot_time_series(
                     axes.plot(time_s[peak], shown[peak], "o", color=TRAJECTORY_COLOR, ms=5)
                 )
                 artists.append(
-                    axes.annotate(
+                    annotate_peak(
+                        axes,
+                        time_s[peak],
+                        shown[peak],
                         f"max {shown[peak]:.4g} {spec.unit} at {time_s[peak]:.0f} s",
-                        (time_s[peak], shown[peak]),
-                        xytext=(6, -12),
-                        textcoords="offset points",
-                        fontsize=8,
                     )
                 )
             artists.append(axes.legend(loc="best", framealpha=0.9))
         axes.set_ylabel(spec.label)
-        axes.set_title(f"{case_name}: {spec.title}" if case_name else spec.title)
+        axes.set_title(
+            f"{case_name}: {spec.title}" if case_name else spec.title, pad=6.0 + labels_pt
+        )
         written.append(save_figure(figure, plot_dir / spec.file_name, release=False))
         for artist in artists:
             artist.remove()
@@ -178,12 +182,14 @@ def _plot_angles(
     failure: str | None,
     path: Path,
 ) -> Path:
+    from spaceflight.plots.annotate import add_events
     from spaceflight.plots.style import (
         SECOND_COLOR,
+        TITLE_ROOM_PT,
         TRAJECTORY_COLOR,
-        add_events,
         add_footnote,
         new_figure,
+        reserve_top,
         save_figure,
     )
 
@@ -201,13 +207,15 @@ def _plot_angles(
     top.set_ylabel("Angle of attack [deg]")
     bottom.plot(time_s, trajectory["bank_angle_deg"].to_numpy(dtype=float), color=SECOND_COLOR)
     bottom.set_ylabel("Bank angle [deg]")
-    add_events(top, events)
+    _time_axis(bottom, time_s)  # first: the event labels are placed on the time axis
+    labels_pt = add_events(top, events)
     add_events(bottom, events, label=False)
-    _time_axis(bottom, time_s)
+    reserve_top(figure, TITLE_ROOM_PT + labels_pt)
     top.set_title(
         f"{case_name}: angle of attack and bank angle"
         if case_name
-        else "Angle of attack and bank angle"
+        else "Angle of attack and bank angle",
+        pad=6.0 + labels_pt,
     )
     if failure:
         add_footnote(figure, _failure_note(failure))

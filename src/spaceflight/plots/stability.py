@@ -43,15 +43,23 @@ def plot_attitude_stability(result: Result, out_dir: Path) -> list[Path]:
         figure, ax = new_figure(figsize=(6.4, 5.2), margins=None)
         if chart.body == "non-spinning":
             colors = ListedColormap(["white", "#9ecae1", "#fdae6b", "#c7e9c0"])
-            ax.pcolormesh(chart.x, chart.y, chart.region, cmap=colors, vmin=-0.5, vmax=3.5,
-                          shading="nearest")
+            ax.pcolormesh(
+                chart.x, chart.y, chart.region, cmap=colors, vmin=-0.5, vmax=3.5, shading="nearest"
+            )
             ax.set_xlabel(r"$J_1 = (I_2 - I_3)/I_1$")
             ax.set_ylabel(r"$J_2 = (I_3 - I_1)/I_2$")
             for label, mask in (("I", chart.region == 1), ("II", chart.region == 2)):
                 if mask.any():
                     gx, gy = np.meshgrid(chart.x, chart.y)
-                    ax.text(gx[mask].mean(), gy[mask].mean(), label, fontsize=16,
-                            ha="center", va="center", weight="bold")
+                    ax.text(
+                        gx[mask].mean(),
+                        gy[mask].mean(),
+                        label,
+                        fontsize=16,
+                        ha="center",
+                        va="center",
+                        weight="bold",
+                    )
             ax.axhline(0.0, color="0.3", linewidth=0.6)
             ax.axvline(0.0, color="0.3", linewidth=0.6)
             ax.plot(chart.x, -chart.x, color="0.3", linewidth=0.6, linestyle=":")
@@ -60,8 +68,9 @@ def plot_attitude_stability(result: Result, out_dir: Path) -> list[Path]:
             title = f"Non-spinning body at L1, k = {chart.k:.3f}: stable regions shaded"
         else:
             colors = ListedColormap(["white", "#9ecae1"])
-            ax.pcolormesh(chart.x, chart.y, chart.region, cmap=colors, vmin=-0.5, vmax=1.5,
-                          shading="nearest")
+            ax.pcolormesh(
+                chart.x, chart.y, chart.region, cmap=colors, vmin=-0.5, vmax=1.5, shading="nearest"
+            )
             ax.set_xlabel(r"inertia ratio $I = I_3/I_1$")
             ax.set_ylabel(r"spin ratio $r = \eta/\Omega$")
             ax.axhline(0.0, color="0.3", linewidth=0.6)

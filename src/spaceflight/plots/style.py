@@ -10,15 +10,12 @@ stays cheap.
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
 if TYPE_CHECKING:
-    from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
 #: Resolution of the written PNG files, [dots per inch]. 150 dpi at 6.4 x 4 in gives a
@@ -134,6 +131,25 @@ def new_figure(
     return figure, axes
 
 
+#: Room above the axes for a one-line title with the default pad, [pt].
+TITLE_ROOM_PT = 24.0
+
+
+def reserve_top(figure: Figure, height_pt: float) -> None:
+    """Set a fixed-margin figure's top margin to leave ``height_pt`` above the axes.
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure
+        A figure laid out with :meth:`~matplotlib.figure.Figure.subplots_adjust` (no
+        layout engine).
+    height_pt : float
+        Room wanted between the top of the axes and the top of the figure (title, its
+        pad and any labels above the axes), [pt].
+    """
+    figure.subplots_adjust(top=1.0 - height_pt / 72.0 / figure.get_figheight())
+
+
 def save_figure(figure: Figure, path: Path, release: bool = True) -> Path:
     """Write ``figure`` to a PNG at :data:`DPI` and (by default) release it.
 
@@ -162,49 +178,6 @@ def save_figure(figure: Figure, path: Path, release: bool = True) -> Path:
     if release:
         figure.clear()
     return path
-
-
-def add_events(axes: Axes, events: Sequence[Mapping[str, Any]], label: bool = True) -> None:
-    """Mark events as labelled vertical dotted lines on a time axis.
-
-    Parameters
-    ----------
-    axes : matplotlib.axes.Axes
-        Axes whose x axis is time, [s].
-    events : sequence of mapping
-        The summary's ``"events"`` list: ``{"name": str, "time_s": float}`` each. Entries
-        without a finite ``time_s`` are skipped.
-    label : bool
-        Write the event name next to the line (at the top of the axes).
-    """
-    transform = axes.get_xaxis_transform()  # x in data, y in axes fraction
-    x_min, x_max = axes.dataLim.intervalx  # the data's span (limits autoscale lazily)
-    if not (np.isfinite(x_min) and np.isfinite(x_max)) or x_max <= x_min:
-        x_min, x_max = axes.get_xlim()
-    close = 0.03 * abs(x_max - x_min)  # labels nearer than this would overlap
-    previous, level = None, 0
-    for event in events:
-        time_s = event.get("time_s")
-        if not isinstance(time_s, (int, float)) or time_s != time_s:
-            continue
-        axes.axvline(time_s, color=EVENT_COLOR, linestyle=":", linewidth=1.0, zorder=1)
-        if label:
-            level = (
-                (level + 1) % 2 if previous is not None and abs(time_s - previous) < close else 0
-            )
-            previous = time_s
-            axes.text(
-                time_s,
-                0.98 - 0.45 * level,
-                f" {event.get('name', '')}",
-                transform=transform,
-                rotation=90,
-                va="top",
-                ha="right",
-                fontsize=7.5,
-                color=EVENT_COLOR,
-                bbox={"facecolor": "white", "edgecolor": "none", "alpha": 0.8, "pad": 0.5},
-            )
 
 
 def add_footnote(figure: Figure, text: str) -> None:

@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
+from spaceflight.plots.annotate import format_latitude, format_longitude
 from spaceflight.plots.groundtrack import NATURAL_EARTH_CREDIT, load_coastlines
 
 if TYPE_CHECKING:
@@ -344,7 +345,8 @@ def plot_satellite_view(
     path : pathlib.Path
         Destination PNG.
     title : str
-        Figure title (the centre of the view and any altitude exaggeration are appended).
+        Figure title; a second line gives the centre of the view (``6.9° N, 70.7° W``)
+        and any altitude exaggeration.
     altitude_exaggeration : float
         Factor on the altitude (> 0; default 1: to scale).
 
@@ -383,8 +385,8 @@ def plot_satellite_view(
     radius = DISPLAY_EARTH_RADIUS_M
     with figure_style():
         figure, axes = new_figure(
-            figsize=(5.0, 5.2),
-            margins={"left": 0.02, "right": 0.98, "bottom": 0.03, "top": 0.93},
+            figsize=(5.0, 5.4),
+            margins={"left": 0.02, "right": 0.98, "bottom": 0.035, "top": 0.895},
         )
         axes.add_patch(
             Circle(
@@ -430,12 +432,12 @@ def plot_satellite_view(
         axes.set_ylim(-extent, extent)
         axes.set_aspect("equal")
         axes.axis("off")
-        latitude_view = np.degrees(np.arcsin(toward[2]))
-        longitude_view = np.degrees(np.arctan2(toward[1], toward[0]))
-        title = f"{title}, centred on {latitude_view:.1f} deg N, {longitude_view:.1f} deg E"
+        latitude_view = float(np.degrees(np.arcsin(np.clip(toward[2], -1.0, 1.0))))
+        longitude_view = float(np.degrees(np.arctan2(toward[1], toward[0])))
+        centre = f"centred on {format_latitude(latitude_view)}, {format_longitude(longitude_view)}"
         if altitude_exaggeration != 1.0:
-            title += f" (altitude x{altitude_exaggeration:g})"
-        axes.set_title(title)
+            centre += f" (altitude x{altitude_exaggeration:g})"
+        axes.set_title(f"{title}\n{centre}", fontsize=10.0)
         axes.legend(loc="lower right", fontsize=7.5, framealpha=0.9)
         add_footnote(figure, NATURAL_EARTH_CREDIT)
         return save_figure(figure, path)
