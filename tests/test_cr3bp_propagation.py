@@ -127,13 +127,14 @@ def test_halo_on_the_engine_reproduces_the_scipy_corrector(halo):
 
 
 def test_half_period_crossing_is_an_engine_event(halo):
-    # The y = 0 crossing with direction -1 (y decreasing, vy0 > 0) stops the run at T/2;
-    # the 6-state run's steps differ from the corrector's 42-state ones: 1e-11 relative
-    # (8 microseconds; measured 1.0e-12)
+    # The y = 0 crossing with direction -1 (y decreasing, vy0 > 0) stops the run at T/2.
+    # The 6-state run takes other steps than the corrector's 42-state one; each carries a
+    # global position error of order 1e-13 (rtol), i.e. 1e-13 / |vy| = 1e-11 canonical time
+    # at the crossing (|vy| = 0.0098): 1e-10 relative (0.8 ms) bounds their difference.
     orbit, _ = halo
     run = propagate_cr3bp(SYSTEM, orbit.initial_state, orbit.period, crossing_direction=-1)
     assert [e.name for e in run.run.events] == [PLANE_CROSSING]
-    assert run.event_time() == pytest.approx(orbit.period / 2, rel=1e-11)
+    assert run.event_time() == pytest.approx(orbit.period / 2, rel=1e-10)
     assert abs(run.final_state[1]) < 1e-13
     # the x-z plane is crossed perpendicularly: vx = vz = 0 (corrector tolerance 1e-12)
     assert max(abs(run.final_state[3]), abs(run.final_state[5])) < 1e-11

@@ -38,7 +38,7 @@ import casadi as ca
 import numpy as np
 import numpy.typing as npt
 
-from spaceflight.dynamics.cr3bp import cr3bp_rhs
+from spaceflight.dynamics.cr3bp import STATE, STM_STATE, cr3bp_rhs
 from spaceflight.environment.cr3bp import Cr3bpSystem, jacobi_constant, libration_point
 from spaceflight.mission.cr3bp import Cr3bpHaloCase
 from spaceflight.simulate.cr3bp import (
@@ -53,6 +53,7 @@ __all__ = [
     "HaloOrbit",
     "richardson_halo_guess",
     "correct_halo",
+    "stm_matrix",
     "halo_orbit",
     "run_halo_case",
 ]
@@ -243,6 +244,22 @@ class HaloOrbit:
 
 RELATIVE_TOLERANCE = 1e-13
 ABSOLUTE_TOLERANCE = 1e-14
+_FREE = ("x", "vy")  # initial components the corrector adjusts (z is held)
+_TARGETS = ("vx", "vz")  # components that vanish at the perpendicular crossing
+
+
+def _index(name: str) -> int:
+    return STATE.index(name)
+
+
+def stm_matrix(state_and_stm: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """:math:`\\Phi` (6 x 6) from a 42-state, read by the names ``phi_ij``.
+
+    ``Phi[i, j]`` is the derivative of final component ``STATE.names[i]`` with respect
+    to initial component ``STATE.names[j]``.
+    """
+    named = STM_STATE.split(np.asarray(state_and_stm, dtype=float))
+    return np.array([[named[f"phi_{i}{j}"] for j in range(1, 7)] for i in range(1, 7)])
 
 
 def _crossing(state: npt.NDArray[np.float64], system: Cr3bpSystem,
@@ -252,7 +269,7 @@ def _crossing(state: npt.NDArray[np.float64], system: Cr3bpSystem,
     Starting on y = 0 with velocity :math:`\\dot y_0`, the half-period crossing is the
     first one in the opposite direction (the start itself is not a crossing).
     """
-    direction = -1 if state[4] > 0 else 1
+    direction = -1 if state[_index("vy")] > 0 else 1
     run = propagate_cr3bp_with_stm(system, state, t_max, crossing_direction=direction,
                                    relative_tolerance=RELATIVE_TOLERANCE,
                                    absolute_tolerance=ABSOLUTE_TOLERANCE)
@@ -297,22 +314,24 @@ def correct_halo(first_guess: npt.ArrayLike, system: Cr3bpSystem, period_guess: 
     ----------
     Howell (1984), section 3, eqs. (9)-(12); Koon et al. (2011), section 6.4.
     """
-    x = np.asarray(first_guess, dtype=float).copy()
-    x[[1, 3, 5]] = 0.0
+    guess = STATE.split(np.asarray(first_guess, dtype=float))
+    x = STATE.pack({n: guess[n] if n in ("x", "z", "vy") else 0.0 for n in STATE.names})
     mu = system.mass_parameter
     for iteration in range(1, max_iterations + 1):
         t_half, ext = _crossing(x, system, 0.75 * period_guess)
-        xf = ext[:6]
-        phi = ext[6:].reshape(6, 6, order="F")
-        residual = np.array([xf[3], xf[5]])
+        final = STM_STATE.split(ext)
+        phi = stm_matrix(ext)
+        residual = np.array([final[n] for n in _TARGETS])
         if np.max(np.abs(residual)) < tolerance:
             return x, 2.0 * t_half, iteration
-        acc = cr3bp_rhs(xf, mu)
-        rows = np.array([[phi[3, 0], phi[3, 4]], [phi[5, 0], phi[5, 4]]])
-        rows -= np.outer([acc[3], acc[5]], [phi[1, 0], phi[1, 4]]) / xf[4]
-        dx0, dvy0 = np.linalg.solve(rows, -residual)
-        x[0] += dx0
-        x[4] += dvy0
+        # derivative of the final state by name: rate["vx"] is the x acceleration
+        rate = STATE.split(cr3bp_rhs([final[n] for n in STATE.names], mu))
+        rows = np.array([[phi[_index(t), _index(f)] for f in _FREE] for t in _TARGETS])
+        rows -= np.outer([rate[t] for t in _TARGETS],
+                         [phi[_index("y"), _index(f)] for f in _FREE]) / final["vy"]
+        delta = np.linalg.solve(rows, -residual)
+        for name, change in zip(_FREE, delta, strict=True):
+            x[_index(name)] += change
         period_guess = 2.0 * t_half
     raise RuntimeError(
         f"halo corrector did not converge in {max_iterations} iterations "
@@ -349,14 +368,14 @@ def halo_orbit(system: Cr3bpSystem, max_abs_z: float, point: Literal["L1", "L2"]
     sign = 1.0 if family == "northern" else -1.0
     guesses = [richardson_halo_guess(mu, z_target, point, cls, phase)
                for cls in ("northern", "southern") for phase in (0.0, math.pi)]
-    guess = max(guesses, key=lambda g: sign * g.state[2])
+    guess = max(guesses, key=lambda g: sign * g.state[_index("z")])
     start = guess.state.copy()
-    start[2] = math.copysign(z_target, guess.state[2])
+    start[_index("z")] = math.copysign(z_target, guess.state[_index("z")])
     state, period, iterations = correct_halo(start, system, guess.period, tolerance)
     run = propagate_cr3bp_with_stm(system, state, period,
                                    relative_tolerance=RELATIVE_TOLERANCE,
                                    absolute_tolerance=ABSOLUTE_TOLERANCE)
-    monodromy = run.final_state[6:].reshape(6, 6, order="F")
+    monodromy = stm_matrix(run.final_state)
     eig = np.linalg.eigvals(monodromy)
     # the trivial pair (periodicity and energy) is the two eigenvalues nearest +1
     order = np.argsort(np.abs(eig - 1.0))
@@ -369,7 +388,8 @@ def halo_orbit(system: Cr3bpSystem, max_abs_z: float, point: Literal["L1", "L2"]
     orbit = HaloOrbit(
         initial_state=state, period=period, jacobi_constant=float(jacobi_constant(state, mu)),
         monodromy=monodromy, monodromy_eigenvalues=eig, stability_indices=(nu1, nu2),
-        iterations=iterations, closure_error=float(np.max(np.abs(run.final_state[:6] - state))),
+        iterations=iterations,
+        closure_error=float(np.max(np.abs(run.final_state[: STATE.size] - state))),
     )
     return orbit, guess
 

@@ -47,21 +47,32 @@ Richardson, D. L., Celestial Mechanics 22, 241-253, 1980, eq. (2)-(4).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from functools import lru_cache
-from typing import Any
+from typing import Any, Literal
 
 import casadi as ca
 import numpy as np
 import numpy.typing as npt
 
+from spaceflight.dynamics.base import ControlledDynamics, Named
+from spaceflight.dynamics.layout import Layout, Variable
 from spaceflight.environment.cr3bp import (
+    SUN_EARTH_MOON_DISTANCE,
+    SUN_EARTH_MOON_MASS_PARAMETER,
+    SUN_EARTH_MOON_MEAN_MOTION,
     LibrationPoint,
+    jacobi_constant_expr,
     libration_point,
     pseudo_potential,
     pseudo_potential_function,
 )
 
 __all__ = [
+    "STATE",
+    "STM_STATE",
+    "Cr3bpDynamics",
+    "stm_names",
     "cr3bp_rhs_expr",
     "cr3bp_rhs_function",
     "cr3bp_rhs",
@@ -243,3 +254,114 @@ def linear_collinear_eigenvalues(b_coefficient: float) -> npt.NDArray[np.complex
     out_of_plane = math.sqrt(b)
     return np.array([saddle, -saddle, 1j * in_plane, -1j * in_plane,
                      1j * out_of_plane, -1j * out_of_plane], dtype=complex)
+
+
+# ---------------------------------------------------------------- f(t, x, u, p) form
+_AXES = ("x", "y", "z")
+#: Position and velocity in frame R, canonical units (lengths in ``length_unit``,
+#: velocities in ``length_unit / time_unit``).
+STATE = Layout(
+    [Variable(a, "1", 1.0) for a in _AXES] + [Variable("v" + a, "1", 0.01) for a in _AXES]
+)
+
+
+def stm_names() -> tuple[str, ...]:
+    """Names ``phi_ij`` of the STM entries, column-major (``phi_11, phi_21, ..., phi_66``)."""
+    return tuple(f"phi_{i}{j}" for j in range(1, 7) for i in range(1, 7))
+
+
+#: :data:`STATE` followed by :math:`\\Phi` (eq. 2), column-major, identity at the start.
+STM_STATE = STATE + Layout(Variable(n, "1") for n in stm_names())
+
+_OUTPUT_UNITS = ("km", "km", "km", "mps", "mps", "mps")
+Cr3bpModel = Literal["full", "stm", "linear"]
+
+
+@dataclass(frozen=True, eq=False)
+class Cr3bpDynamics(ControlledDynamics):
+    """The CR3BP (eq. 1), with its STM (eq. 2), or its linearisation (eq. 4), as
+    ``xdot = f(t, x, u, p)``.
+
+    Time ``t`` is in seconds and the state in canonical units, so that
+
+    .. math:: \\frac{d\\mathbf x}{dt} = \\frac{1}{T} f(\\mathbf x, \\mu)
+
+    with :math:`T` the time unit. State layout: :data:`STATE` (``x, y, z, vx, vy, vz``,
+    barycentric frame R; relative to the collinear point for ``model="linear"``), or
+    :data:`STM_STATE` for ``model="stm"``. No controls. Parameters (by name):
+    ``mass_parameter`` :math:`\\mu` [-] (``b_coefficient`` :math:`B` [-] for the linear
+    model), ``time_unit`` [s], ``length_unit`` [m] and ``origin_x`` (canonical x of the
+    origin of the output columns, the libration point); nominal values: the
+    Sun-(Earth+Moon) system of Richardson (1980).
+
+    Outputs: ``x_km, y_km, z_km, vx_mps, vy_mps, vz_mps`` (frame R, from ``origin_x``) and,
+    except for the linear model, ``jacobi_constant`` (Szebehely 1967, eq. 1.4-6).
+
+    Parameters
+    ----------
+    model : {"full", "stm", "linear"}
+    """
+
+    model: Cr3bpModel = "full"
+    name: str = "cr3bp"
+
+    def __post_init__(self) -> None:
+        if self.model not in ("full", "stm", "linear"):
+            raise ValueError(f"model must be 'full', 'stm' or 'linear', got {self.model!r}")
+
+    @property
+    def state(self) -> Layout:
+        """:data:`STATE`, or :data:`STM_STATE` for the STM model."""
+        return STM_STATE if self.model == "stm" else STATE
+
+    @property
+    def control(self) -> Layout:
+        """No controls (ballistic motion)."""
+        return Layout()
+
+    @property
+    def parameters(self) -> Layout:
+        """``mass_parameter`` (or ``b_coefficient``), ``time_unit``, ``length_unit``,
+        ``origin_x``."""
+        if self.model == "linear":
+            first = Variable("b_coefficient", "1", 4.0, 1.0, math.inf,
+                             collinear_coefficient(SUN_EARTH_MOON_MASS_PARAMETER, "L1"))
+        else:
+            first = Variable("mass_parameter", "1", 1e-2, 0.0, 0.5,
+                             SUN_EARTH_MOON_MASS_PARAMETER)
+        return Layout([
+            first,
+            Variable("time_unit", "s", 1e6, 0.0, math.inf, 1.0 / SUN_EARTH_MOON_MEAN_MOTION),
+            Variable("length_unit", "m", 1e11, 0.0, math.inf, SUN_EARTH_MOON_DISTANCE),
+            Variable("origin_x", "1", 1.0, -math.inf, math.inf, 0.0),
+        ])
+
+    def signals(self, t: Any, x: Named, p: Named) -> Named:
+        """The state components by name, the time and (not linear) the Jacobi constant."""
+        out = dict(x) | {"time": t}
+        if self.model != "linear":
+            state = ca.vertcat(*[x[n] for n in STATE.names])
+            out["jacobi_constant"] = jacobi_constant_expr(state, p["mass_parameter"])
+        return out
+
+    def derivative(self, signals: Named, u: Named, p: Named) -> tuple[Named, Named]:
+        """Eq. (1), (1)-(2) or (4) divided by the time unit; the output columns."""
+        state = ca.vertcat(*[signals[n] for n in STATE.names])
+        if self.model == "linear":
+            f = linear_collinear_matrix_expr(p["b_coefficient"]) @ state
+        else:
+            f = cr3bp_rhs_expr(state, p["mass_parameter"])
+        xdot = {n: f[i] / p["time_unit"] for i, n in enumerate(STATE.names)}
+        if self.model == "stm":
+            phi = ca.reshape(ca.vertcat(*[signals[n] for n in stm_names()]), 6, 6)
+            dphi = ca.vec(ca.jacobian(f, state) @ phi) / p["time_unit"]
+            xdot |= {n: dphi[k] for k, n in enumerate(stm_names())}
+        scale = {"km": p["length_unit"] / 1e3, "mps": p["length_unit"] / p["time_unit"]}
+        origin = {"x": p["origin_x"]}
+        outputs = {
+            f"{n}_{unit}": (signals[n] - origin.get(n, 0.0)) * scale[unit]
+            for n, unit in zip(STATE.names, _OUTPUT_UNITS, strict=True)
+        }
+        if self.model != "linear":
+            outputs["jacobi_constant"] = signals["jacobi_constant"]
+        return xdot, outputs

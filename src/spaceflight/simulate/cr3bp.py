@@ -24,6 +24,9 @@ Variables of the OdeSystems:
   of :math:`\\mu`. ``origin_x`` is the x of the origin of the output columns (the
   libration point).
 
+The equations, layouts and outputs are those of the ``f(t, x, u, p)`` model
+:class:`~spaceflight.dynamics.cr3bp.Cr3bpDynamics`, closed without laws.
+
 Outputs (frame R, relative to ``origin_x``): ``x_km, y_km, z_km, vx_mps, vy_mps, vz_mps``
 and, except for the linear model, ``jacobi_constant`` (canonical).
 """
@@ -31,23 +34,23 @@ and, except for the linear model, ``jacobi_constant`` (canonical).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from collections.abc import Mapping
+from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any, Literal
 
-import casadi as ca
 import numpy as np
 import numpy.typing as npt
 import pandas as pd
 
 from spaceflight.dynamics.cr3bp import (
+    Cr3bpDynamics,
     collinear_coefficient,
-    cr3bp_rhs_expr,
     linear_collinear_eigenvalues,
-    linear_collinear_matrix_expr,
 )
-from spaceflight.environment.cr3bp import Cr3bpSystem, jacobi_constant_expr, libration_point
+from spaceflight.environment.cr3bp import Cr3bpSystem, libration_point
 from spaceflight.mission.cr3bp import Cr3bpPropagationCase
+from spaceflight.simulate.closed_loop import close_loop
 from spaceflight.simulate.codegen import compile_function
 from spaceflight.simulate.engine import Compiled, Integration, OdeSystem, compile_system
 from spaceflight.simulate.engine import integrate as engine_integrate
@@ -58,7 +61,6 @@ from spaceflight.simulate.result import Result, make_summary
 
 __all__ = [
     "DAY_S",
-    "PARAMETER_NAMES",
     "PLANE_CROSSING",
     "Model",
     "Cr3bpPropagation",
@@ -73,74 +75,72 @@ __all__ = [
 
 DAY_S = 86400.0
 Model = Literal["full", "stm", "linear"]
-PARAMETER_NAMES = ("mass_parameter", "time_unit", "length_unit", "origin_x")
 PLANE_CROSSING = "xz_plane_crossing"
-_STATE_OUTPUTS = ("x_km", "y_km", "z_km", "vx_mps", "vy_mps", "vz_mps")
-_SIZES = {"full": 6, "stm": 42, "linear": 6}
-
-
-def _derivative(model: Model, x: ca.SX, first: ca.SX) -> ca.SX:
-    """Canonical-time derivative of the model's state (``first`` is mu, or B if linear)."""
-    if model == "linear":
-        return linear_collinear_matrix_expr(first) @ x
-    f = cr3bp_rhs_expr(x[0:6], first)
-    if model == "full":
-        return f
-    phi = ca.reshape(x[6:42], 6, 6)
-    return ca.vertcat(f, ca.vec(ca.jacobian(f, x[0:6]) @ phi))
 
 
 @lru_cache(maxsize=8)
-def cr3bp_ode_system(model: Model = "full", crossing_direction: int = -1) -> OdeSystem:
-    """The CR3BP as an engine system (variables in the module docstring).
+def cr3bp_ode_system(model: Model = "full", crossing_direction: int | None = -1) -> OdeSystem:
+    """The CR3BP as an engine system: :class:`~spaceflight.dynamics.cr3bp.Cr3bpDynamics`
+    closed with no laws (:func:`~spaceflight.simulate.closed_loop.close_loop`).
 
-    One event, :data:`PLANE_CROSSING`: the x-z plane, ``e = y`` (canonical), with action
-    ``stop`` in the given direction. It is watched only when the run asks for it
-    (:func:`propagate`); otherwise the event list is empty.
+    One event, :data:`PLANE_CROSSING`: the x-z plane, ``e = y`` (read by name), with
+    action ``stop`` in the given direction; ``crossing_direction=None`` watches no event.
 
     Parameters
     ----------
     model : {"full", "stm", "linear"}
         Eq. (1), eqs. (1)-(2) with :math:`\\Phi`, or eq. (4) of
         :mod:`spaceflight.dynamics.cr3bp`.
-    crossing_direction : {-1, 1}
+    crossing_direction : {-1, 1, None}
         Direction of the y = 0 crossing that stops the run (-1: y decreasing).
 
     Returns
     -------
     OdeSystem
+        ``rhs/events/outputs(t, x, p)`` with ``p`` in the dynamics' parameter layout
+        (:func:`cr3bp_parameters`).
     """
-    if model not in _SIZES:
-        raise ValueError(f"model must be 'full', 'stm' or 'linear', got {model!r}")
-    if crossing_direction not in (-1, 1):
-        raise ValueError(f"crossing_direction must be -1 or 1, got {crossing_direction!r}")
-    t = ca.SX.sym("t")
-    x = ca.SX.sym("x", _SIZES[model])
-    p = ca.SX.sym("p", len(PARAMETER_NAMES))
-    first, time_unit, length_unit, origin_x = p[0], p[1], p[2], p[3]
-    rhs = ca.Function("cr3bp_" + model, [t, x, p], [_derivative(model, x, first) / time_unit],
-                      ["t", "x", "p"], ["xdot"])
-    events = ca.Function("cr3bp_events", [t, x, p], [x[1]], ["t", "x", "p"], ["e"])
-    km = length_unit / 1e3
-    mps = length_unit / time_unit
-    columns = [(x[0] - origin_x) * km, x[1] * km, x[2] * km, x[3] * mps, x[4] * mps,
-               x[5] * mps]
-    names = _STATE_OUTPUTS
-    if model != "linear":
-        columns.append(jacobi_constant_expr(x[0:6], first))
-        names = (*names, "jacobi_constant")
-    outputs = ca.Function("cr3bp_outputs", [t, x, p], [ca.vertcat(*columns)],
-                          ["t", "x", "p"], ["y"])
-    spec = EventSpec(PLANE_CROSSING, direction=crossing_direction, action="stop")
-    return OdeSystem(rhs=rhs, events=events, outputs=outputs, output_names=names,
-                     event_specs=(spec,))
+    if crossing_direction not in (-1, 1, None):
+        raise ValueError(f"crossing_direction must be -1, 1 or None, got {crossing_direction!r}")
+    dynamics = Cr3bpDynamics(model)
+
+    def plane(context: Mapping[str, Any]) -> list[tuple[EventSpec, Any]]:
+        if crossing_direction is None:
+            return []
+        return [(EventSpec(PLANE_CROSSING, direction=crossing_direction, action="stop"),
+                 context["y"])]
+
+    return close_loop(dynamics, [], plane, name="cr3bp_" + model).system
 
 
-def cr3bp_parameters(system: Cr3bpSystem, origin_x: float = 0.0,
+def cr3bp_parameters(system: Cr3bpSystem, model: Model = "full", origin_x: float = 0.0,
                      b_coefficient: float | None = None) -> npt.NDArray[np.float64]:
-    """Parameter vector ``[mass_parameter (or B), time_unit_s, length_unit_m, origin_x]``."""
-    first = system.mass_parameter if b_coefficient is None else float(b_coefficient)
-    return np.array([first, system.time_unit, system.length_unit, float(origin_x)])
+    """The engine's parameter vector, packed by name through the dynamics' layout.
+
+    Parameters
+    ----------
+    system : Cr3bpSystem
+        Mass parameter and units.
+    model : {"full", "stm", "linear"}
+    origin_x : float
+        Canonical x of the origin of the output columns.
+    b_coefficient : float, optional
+        :math:`B`, required by the linear model.
+
+    Returns
+    -------
+    ndarray
+        ``[mass_parameter (or b_coefficient), time_unit, length_unit, origin_x]``.
+    """
+    values = {"time_unit": system.time_unit, "length_unit": system.length_unit,
+              "origin_x": float(origin_x)}
+    if model == "linear":
+        if b_coefficient is None:
+            raise ValueError("the linear model needs b_coefficient (B of the collinear point)")
+        values["b_coefficient"] = float(b_coefficient)
+    else:
+        values["mass_parameter"] = system.mass_parameter
+    return Cr3bpDynamics(model).parameters.pack(values)
 
 
 def _settings(relative_tolerance: float, absolute_tolerance: float,
@@ -152,15 +152,8 @@ def _settings(relative_tolerance: float, absolute_tolerance: float,
 
 
 @lru_cache(maxsize=8)
-def _compiled(model: Model, crossing_direction: int, watch_crossing: bool) -> tuple[
-        OdeSystem, Compiled]:
+def _compiled(model: Model, crossing_direction: int | None) -> tuple[OdeSystem, Compiled]:
     system = cr3bp_ode_system(model, crossing_direction)
-    if not watch_crossing:
-        t, x, p = (ca.SX.sym("t"), ca.SX.sym("x", _SIZES[model]),
-                   ca.SX.sym("p", len(PARAMETER_NAMES)))
-        none = ca.Function("cr3bp_no_events", [t, x, p], [ca.SX(0, 1)],
-                           ["t", "x", "p"], ["e"])
-        system = replace(system, events=none, event_specs=())
     settings = IntegratorSettings(method="dop853", max_step=math.inf)
     compiled = compile_system(system, settings)
     # event location and sampling must use the 8th-order step of the integration
@@ -177,7 +170,7 @@ class Cr3bpPropagation:
     system : OdeSystem
         The system integrated.
     parameters : ndarray, shape (4,)
-        Its parameter vector (:data:`PARAMETER_NAMES`).
+        Its parameter vector (:func:`cr3bp_parameters`).
     run : Integration
         The engine's accepted points (``times`` in [s], ``states`` canonical).
     compiled : Compiled
@@ -264,10 +257,11 @@ def propagate(system: Cr3bpSystem, state: npt.ArrayLike, duration: float,
     x0 = np.asarray(state, dtype=float).ravel()
     if model == "stm" and x0.size == 6:
         x0 = np.concatenate([x0, np.eye(6).ravel(order="F")])
-    if x0.size != _SIZES[model]:
-        raise ValueError(f"model {model!r} needs a state of {_SIZES[model]}, got {x0.size}")
-    ode, compiled = _compiled(model, crossing_direction or -1, crossing_direction is not None)
-    p = cr3bp_parameters(system, origin_x, b_coefficient if model == "linear" else None)
+    size = Cr3bpDynamics(model).state.size
+    if x0.size != size:
+        raise ValueError(f"model {model!r} needs a state of {size} components, got {x0.size}")
+    ode, compiled = _compiled(model, crossing_direction)
+    p = cr3bp_parameters(system, model, origin_x, b_coefficient)
     settings = _settings(relative_tolerance, absolute_tolerance, system.time_unit)
     run = engine_integrate(ode, x0, p, duration * system.time_unit, settings,
                            compiled=compiled)
