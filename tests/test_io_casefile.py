@@ -211,7 +211,8 @@ def test_unknown_key_lists_allowed_keys() -> None:
     error = _error(_with("", 'mass = "1200 kg"', 'mass = "1200 kg"\nmas = "3 kg"'))
     assert error.key_path == "vehicle.mas"
     assert error.expected == (
-        "unknown key 'mas'; allowed keys: disturbance_torque, heat_flux_limit, mass"
+        "unknown key 'mas' (did you mean 'mass'?); allowed keys: disturbance_torque, "
+        "heat_flux_limit, mass"
     )
 
 

@@ -17,6 +17,7 @@ problems of a file are reported together.
 
 from __future__ import annotations
 
+import difflib
 import types
 import typing
 from collections.abc import Mapping, Sequence
@@ -121,7 +122,11 @@ class _Walker:
             name = keys.get(key)
             if name is None:
                 allowed = ", ".join(sorted(_allowed_keys(model))) or "(none)"
-                self.issue((*path, key), NO_VALUE, f"unknown key {key!r}; allowed keys: {allowed}")
+                close = difflib.get_close_matches(str(key), _allowed_keys(model), n=1)
+                hint = f" (did you mean {close[0]!r}?)" if close else ""
+                self.issue(
+                    (*path, key), NO_VALUE, f"unknown key {key!r}{hint}; allowed keys: {allowed}"
+                )
                 continue
             info = model.model_fields[name]
             metadata = list(info.metadata)

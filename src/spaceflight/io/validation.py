@@ -16,6 +16,7 @@ from pydantic import ValidationError
 
 from spaceflight.io.case_convert import is_unit_table
 from spaceflight.io.errors import NO_VALUE, CaseIssue, format_key_path
+from spaceflight.mission.quantity import FieldError
 
 __all__ = ["issues_from_validation_error", "related"]
 
@@ -84,9 +85,21 @@ def _expected(error: Mapping[str, Any], parts: tuple[str | int, ...]) -> str:
     for prefix in ("Value error, ", "Assertion failed, "):
         if message.startswith(prefix):
             return message[len(prefix) :]
+    if kind == "finite_number":
+        return "expected a finite number (not nan or inf)"
     if message.startswith("Input should be "):
         return "should be " + message[len("Input should be ") :]
     return message
+
+
+def _split(key: str) -> tuple[str | int, ...]:
+    """``"a.b[2]"`` -> ``("a", "b", 2)``."""
+    parts: list[str | int] = []
+    for piece in key.split("."):
+        name, _, rest = piece.partition("[")
+        parts.append(name)
+        parts += [int(i) for i in rest.replace("]", "[").split("[") if i.isdigit()]
+    return tuple(parts)
 
 
 def issues_from_validation_error(
@@ -113,8 +126,11 @@ def issues_from_validation_error(
     issues = []
     for entry in error.errors(include_url=False):
         parts = _follow(tuple(entry.get("loc", ())), data)
+        cause = (entry.get("ctx") or {}).get("error")
+        if isinstance(cause, FieldError):
+            parts = (*parts, *_split(cause.key))
         key_path = format_key_path(parts)
-        expected = _expected(entry, parts)
+        expected = cause.expected if isinstance(cause, FieldError) else _expected(entry, parts)
         if key_path in si_units and entry.get("type") not in ("missing", "extra_forbidden"):
             expected += f" (compared in {si_units[key_path]})"
         value = NO_VALUE if entry.get("type") == "missing" else _raw_value(parts, raw)

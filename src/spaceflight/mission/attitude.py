@@ -14,14 +14,17 @@ One model, :class:`AttitudeCase`, with ``mode``:
 ``"damper-orientation"``
     Final nutation angle against damper orientation (Fig. 13).
 
-Runner: :func:`spaceflight.simulate.attitude.run_attitude_case` (the sweeps dispatch
-to :mod:`spaceflight.analysis.attitude_sweeps` through the API layer).
+Runner: :func:`spaceflight.analysis.attitude_sweeps.run_attitude_case` (registered in
+:data:`spaceflight.runners.registry.KINDS`), which runs single simulations through
+:mod:`spaceflight.simulate.attitude` and the sweeps itself. The keys are documented in
+``docs/case-keys.md``.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal
+from collections.abc import Mapping
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import Field, field_validator, model_validator
@@ -31,6 +34,7 @@ from spaceflight.mission.quantity import (
     AngleList,
     AngularRate,
     CaseModel,
+    FieldError,
     Length,
     LengthList,
     Mass,
@@ -63,6 +67,16 @@ Damping = Annotated[float, Unit("N*s/m")]
 Speed = Annotated[float, Unit("m/s")]
 
 
+def _check_length(values: list[float] | None, key: str, size: int, what: str) -> None:
+    if values is not None and len(values) != size:
+        raise FieldError(key, f"expected {size} {what}, got {len(values)}")
+
+
+def _whole_multiple(total: float, part: float) -> bool:
+    count = round(total / part)
+    return count >= 1 and math.isclose(count * part, total, rel_tol=1e-9)
+
+
 class SpacecraftSection(CaseModel):
     """Mass properties: ``model = "isee3"`` (built from seed Table 1) or principal
     ``inertia`` [kg m^2] given directly (``model = "principal"``)."""
@@ -74,20 +88,19 @@ class SpacecraftSection(CaseModel):
     def _check(self) -> SpacecraftSection:
         if self.model == "principal":
             if self.inertia is None or len(self.inertia) != 3:
-                raise ValueError(
-                    f"spacecraft.inertia must hold 3 principal moments for model = "
-                    f"'principal', got {self.inertia!r}"
+                raise FieldError(
+                    "inertia", "model = 'principal' needs 3 principal moments of inertia"
                 )
             check_inertia(self.inertia, "spacecraft.inertia")
         elif self.inertia is not None:
-            raise ValueError("spacecraft.inertia is only allowed with model = 'principal'")
+            raise FieldError("inertia", "only allowed with model = 'principal'")
         return self
 
 
 class EnvironmentSection(CaseModel):
     """Torque environment at Sun-Earth L1 (seed eqs. 12, 13)."""
 
-    solar_pressure_torque: Torque = 1e-7
+    solar_pressure_torque: Torque = Field(default=1e-7, ge=0.0)
     solar_pressure_axis_R: list[float] = [0.0, 1.0, 0.0]
     gravity_gradient: bool = True
     body_torque_B: Annotated[list[float], Unit("N*m")] = [0.0, 0.0, 0.0]
@@ -99,8 +112,14 @@ class EnvironmentSection(CaseModel):
     @classmethod
     def _axis(cls, v: list[float]) -> list[float]:
         if len(v) != 3 or not np.linalg.norm(v) > 0:
-            raise ValueError(f"solar_pressure_axis_R must be a non-zero 3-vector, got {v!r}")
+            raise ValueError(f"expected a non-zero 3-vector, got {v!r}")
         return v
+
+    @model_validator(mode="after")
+    def _vectors(self) -> EnvironmentSection:
+        _check_length(self.body_torque_B, "body_torque_B", 3, "torque components")
+        _check_length(self.position_from_L1_R, "position_from_L1_R", 3, "position components")
+        return self
 
 
 class InitialSection(CaseModel):
@@ -119,6 +138,30 @@ class InitialSection(CaseModel):
     spin_reference: Literal["body", "momentum"] = "body"
     omega_BI_B: AngularRateList | None = None
 
+    @model_validator(mode="before")
+    @classmethod
+    def _exclusive(cls, data: Any) -> Any:
+        if isinstance(data, Mapping):
+            if "euler_313" in data and data.get("quaternion") is not None:
+                raise FieldError(
+                    "quaternion",
+                    "give the initial attitude as euler_313 or as quaternion, not both",
+                )
+            if data.get("omega_BI_B") is not None and (
+                "spin_rate" in data or "spin_reference" in data
+            ):
+                raise FieldError(
+                    "omega_BI_B",
+                    "give the rate as spin_rate (with spin_reference) or as omega_BI_B, "
+                    "not both",
+                )
+        return data
+
+    @model_validator(mode="after")
+    def _rate_vector(self) -> InitialSection:
+        _check_length(self.omega_BI_B, "omega_BI_B", 3, "body-rate components")
+        return self
+
     @field_validator("quaternion")
     @classmethod
     def _unit(cls, v: list[float] | None) -> list[float] | None:
@@ -130,7 +173,7 @@ class InitialSection(CaseModel):
     @classmethod
     def _three(cls, v: list[float]) -> list[float]:
         if len(v) != 3:
-            raise ValueError(f"initial.euler_313 must hold 3 angles, got {v!r}")
+            raise ValueError(f"expected 3 angles [precession, nutation, spin], got {len(v)}")
         return v
 
 
@@ -145,10 +188,28 @@ class SimulationSection(CaseModel):
 
     @model_validator(mode="after")
     def _grid(self) -> SimulationSection:
+        if self.output_interval > self.duration:
+            raise FieldError(
+                "output_interval",
+                f"must not exceed duration ({self.duration:g} s), got {self.output_interval:g} s",
+            )
         if self.step > self.output_interval:
-            raise ValueError(
-                f"simulation.step ({self.step} s) must not exceed output_interval "
-                f"({self.output_interval} s)"
+            raise FieldError(
+                "step",
+                f"must not exceed output_interval ({self.output_interval:g} s), "
+                f"got {self.step:g} s",
+            )
+        if not _whole_multiple(self.duration, self.output_interval):
+            raise FieldError(
+                "duration",
+                f"must be a whole number of output intervals ({self.output_interval:g} s), "
+                f"got {self.duration:g} s",
+            )
+        if not _whole_multiple(self.output_interval, self.step):
+            raise FieldError(
+                "step",
+                f"output_interval ({self.output_interval:g} s) must be a whole number of "
+                f"steps, got step = {self.step:g} s",
             )
         return self
 
@@ -166,7 +227,7 @@ class ControlSection(CaseModel):
     @classmethod
     def _three(cls, v: list[float]) -> list[float]:
         if len(v) != 3:
-            raise ValueError(f"control.initial_euler_213 must hold 3 angles, got {v!r}")
+            raise ValueError(f"expected 3 angles, got {len(v)}")
         return v
 
 
@@ -183,17 +244,37 @@ class DamperSection(CaseModel):
     initial_displacement: Length = 0.5
     initial_rate: Speed = 0.0
 
+    @model_validator(mode="after")
+    def _position(self) -> DamperSection:
+        _check_length(self.position_B, "position_B", 3, "position components")
+        return self
+
 
 class SweepSection(CaseModel):
     """Sweep grids. ``spin_rates`` (spin-sweep), ``kd_values``/``ki_values`` (pid-sweep),
     ``damper_angles`` (damper-orientation)."""
 
     spin_rates: AngularRateList | None = None
-    threshold_angle: Annotated[float, Unit("rad")] = math.radians(0.01)
+    threshold_angle: Annotated[float, Unit("rad"), Field(gt=0.0, le=math.pi)] = math.radians(
+        0.01
+    )
     kd_values: DerivativeGainList | None = None
     ki_values: IntegralGainList | None = None
     damper_angles: AngleList | None = None
     workers: int | None = Field(default=None, ge=1)
+
+    @model_validator(mode="after")
+    def _grids(self) -> SweepSection:
+        for key in ("spin_rates", "kd_values", "ki_values", "damper_angles"):
+            values = getattr(self, key)
+            if values is not None and not values:
+                raise FieldError(key, "expected at least one value, got an empty list")
+        for key in ("spin_rates", "kd_values", "ki_values"):
+            values = getattr(self, key) or []
+            negative = [i for i, v in enumerate(values) if v < 0.0]
+            if negative:
+                raise FieldError(f"{key}[{negative[0]}]", "expected a value >= 0")
+        return self
 
 
 class AttitudeCase(CaseModel):
@@ -214,7 +295,7 @@ class AttitudeCase(CaseModel):
     @model_validator(mode="after")
     def _sections(self) -> AttitudeCase:
         if self.control is not None and self.damper is not None:
-            raise ValueError("give either [control] or [damper], not both")
+            raise FieldError("damper", "give either [control] or [damper], not both")
         needs = {
             "spin-sweep": ("sweep", "spin_rates"),
             "pid-sweep": ("sweep", "kd_values"),
@@ -223,9 +304,11 @@ class AttitudeCase(CaseModel):
         if self.mode in needs:
             sec, key = needs[self.mode]
             if self.sweep is None or getattr(self.sweep, key) is None:
-                raise ValueError(f"mode = '{self.mode}' needs [sweep] {key}")
-        if self.mode == "pid-sweep" and (self.control is None or self.sweep.ki_values is None):
-            raise ValueError("mode = 'pid-sweep' needs [control] and [sweep] ki_values")
+                raise FieldError(f"{sec}.{key}", f"required by mode = '{self.mode}'")
+        if self.mode == "pid-sweep" and self.control is None:
+            raise FieldError("control", "required by mode = 'pid-sweep'")
+        if self.mode == "pid-sweep" and self.sweep.ki_values is None:  # type: ignore[union-attr]
+            raise FieldError("sweep.ki_values", "required by mode = 'pid-sweep'")
         if self.mode == "damper-orientation" and self.damper is None:
-            raise ValueError("mode = 'damper-orientation' needs [damper]")
+            raise FieldError("damper", "required by mode = 'damper-orientation'")
         return self

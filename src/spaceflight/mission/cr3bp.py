@@ -35,6 +35,7 @@ from spaceflight.environment.cr3bp import (
 from spaceflight.mission.quantity import (
     AngularRate,
     CaseModel,
+    FieldError,
     Length,
     Speed,
     Time,
@@ -74,11 +75,17 @@ class Cr3bpSystemSection(CaseModel):
     def _one_definition(self) -> Cr3bpSystemSection:
         by_gm = self.gm_primary is not None or self.gm_secondary is not None
         if by_gm and (self.gm_primary is None or self.gm_secondary is None):
-            raise ValueError("system: give both gm_primary and gm_secondary, or neither")
+            missing = "gm_secondary" if self.gm_secondary is None else "gm_primary"
+            raise FieldError(missing, "give both gm_primary and gm_secondary, or neither")
         if by_gm and (self.mass_parameter is not None or self.mean_motion is not None):
-            raise ValueError(
-                "system: give either gm_primary/gm_secondary or mass_parameter/mean_motion,"
-                " not both"
+            given = "mass_parameter" if self.mass_parameter is not None else "mean_motion"
+            raise FieldError(
+                given,
+                "give either gm_primary/gm_secondary or mass_parameter/mean_motion, not both",
+            )
+        if by_gm and self.gm_secondary > self.gm_primary:  # type: ignore[operator]
+            raise FieldError(
+                "gm_secondary", "must not exceed gm_primary (the primary is the larger body)"
             )
         return self
 
@@ -115,6 +122,15 @@ class PropagationSection(CaseModel):
         description="Override of B in the linear model; default: computed from mu.")
     relative_tolerance: float = Field(default=1e-12, gt=0.0, lt=1e-3)
     absolute_tolerance: float = Field(default=1e-14, gt=0.0, lt=1e-3)
+
+    @model_validator(mode="after")
+    def _sampling(self) -> PropagationSection:
+        if self.output_step > self.duration:
+            raise FieldError(
+                "output_step",
+                f"must not exceed duration ({self.duration:g} s), got {self.output_step:g} s",
+            )
+        return self
 
 
 class Cr3bpPropagationCase(CaseModel):
@@ -159,7 +175,7 @@ class ChartAxisSection(CaseModel):
     @model_validator(mode="after")
     def _ordered(self) -> ChartAxisSection:
         if not self.stop > self.start:
-            raise ValueError(f"axis: stop ({self.stop}) must exceed start ({self.start})")
+            raise FieldError("stop", f"must exceed start ({self.start:g}), got {self.stop:g}")
         return self
 
 
@@ -179,6 +195,31 @@ class StabilityChartSection(CaseModel):
     k_coefficient: float | None = Field(
         default=None, gt=0.0, description="override of k = 3B; default computed from mu")
 
+    @model_validator(mode="after")
+    def _physical_axes(self) -> StabilityChartSection:
+        if self.body == "non-spinning":
+            limits = {"x": "J1", "y": "J2"}
+            for axis, name in limits.items():
+                grid = getattr(self, axis)
+                for end in ("start", "stop"):
+                    value = getattr(grid, end)
+                    if not -1.0 < value < 1.0:
+                        raise FieldError(
+                            f"{axis}.{end}",
+                            f"the inertia ratio {name} of a body = 'non-spinning' chart lies "
+                            f"in (-1, 1), got {value:g}",
+                        )
+        else:
+            for end in ("start", "stop"):
+                value = getattr(self.x, end)
+                if not 0.0 < value <= 2.0:
+                    raise FieldError(
+                        f"x.{end}",
+                        f"the inertia ratio I3/I1 of a body = 'spinning' chart lies in (0, 2], "
+                        f"got {value:g}",
+                    )
+        return self
+
 
 class AttitudeStabilityCase(CaseModel):
     """``kind = "attitude-stability"``: linear attitude-stability chart at L1."""
@@ -188,4 +229,4 @@ class AttitudeStabilityCase(CaseModel):
     description: str = ""
     system: Cr3bpSystemSection = Cr3bpSystemSection()
     chart: StabilityChartSection
-Cr3bpCase = Cr3bpPropagationCase  # name used by spaceflight.io.kinds
+Cr3bpCase = Cr3bpPropagationCase  # older name of the kind = "cr3bp" model

@@ -6,14 +6,40 @@ dimension is annotated with the SI unit it is stored in, for example
 the annotation, parses the case file's quantity (``"120 km"``, ``"51.5 deg"``) with pint
 and converts it to that unit before validation; this module itself knows nothing of pint.
 A number without a unit for a dimensional field is an error ("missing unit").
+
+Every float of a case model must be finite (NaN and infinity are rejected), and a
+check that concerns one key of a section raises :class:`FieldError` naming that key,
+so that the message gives its full key path (``initial.quaternion``).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Annotated
+from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict
+
+__all__ = [
+    "Angle",
+    "AngleList",
+    "AngularRate",
+    "Area",
+    "CaseModel",
+    "Dimensionless",
+    "FieldError",
+    "Force",
+    "HeatFlux",
+    "Inertia",
+    "Length",
+    "LengthList",
+    "Mass",
+    "Pressure",
+    "Speed",
+    "Time",
+    "TimeList",
+    "Torque",
+    "Unit",
+]
 
 
 @dataclass(frozen=True)
@@ -48,7 +74,31 @@ AngleList = Annotated[list[float], Unit("rad")]
 TimeList = Annotated[list[float], Unit("s")]
 
 
-class CaseModel(BaseModel):
-    """Base of every case-file section: unknown keys are errors, instances are frozen."""
+class FieldError(ValueError):
+    """A section-level check that fails on one key of the section.
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    Raise it from a ``model_validator`` of a case section; the case-file reader appends
+    ``key`` to the section's key path and quotes the value written in the file.
+
+    Parameters
+    ----------
+    key : str
+        The key inside the section (``"quaternion"``); dotted for deeper keys.
+    expected : str
+        What is allowed (``"give euler_313 or quaternion, not both"``).
+    value : Any, optional
+        The (SI) value, used only when the file's own value cannot be found.
+    """
+
+    def __init__(self, key: str, expected: str, value: Any = None) -> None:
+        self.key = key
+        self.expected = expected
+        self.value = value
+        super().__init__(expected)
+
+
+class CaseModel(BaseModel):
+    """Base of every case-file section: unknown keys are errors, instances are frozen,
+    and every float is finite (NaN and infinity are rejected)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
