@@ -21,3 +21,20 @@ def test_benchmarks_page_names_existing_scripts() -> None:
                    "bench_attitude_damper.py", "bench_spin_sweep.py"):
         assert script in text
         assert (ROOT / "benchmarks" / script).exists()
+
+
+def test_relative_links_in_the_docs_resolve() -> None:
+    """Every relative link of README.md and docs/**/*.md names a file that exists
+    (a leading / is the repository root, as GitHub reads it)."""
+    import re
+
+    broken = []
+    for page in [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]:
+        for target in re.findall(r"\]\(([^)\s]+)\)", page.read_text()):
+            if re.match(r"^[a-z]+:", target) or target.startswith("#"):
+                continue
+            path = target.split("#")[0]
+            resolved = ROOT / path.lstrip("/") if path.startswith("/") else page.parent / path
+            if not resolved.exists():
+                broken.append(f"{page.relative_to(ROOT)}: {target}")
+    assert not broken, broken
