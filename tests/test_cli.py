@@ -168,3 +168,24 @@ def test_console_script_is_installed() -> None:
         pytest.skip(f"console script not installed next to {sys.executable}")
     done = subprocess.run([str(script), "--version"], capture_output=True, text=True)
     assert done.returncode == 0 and "spaceflight" in done.stdout
+
+
+def test_target_parameters_are_printed_with_the_units_of_their_keys() -> None:
+    from spaceflight.cli.commands import _parameter_rows
+
+    case = spaceflight.load_case("hermes-aoa-bank")
+    rows = dict(
+        _parameter_rows(
+            case,
+            {
+                "guidance.bank.end_value": 1.3700834628155487,
+                "guidance.angle_of_attack.angle_of_attack[2]": 0.5,
+                "guidance.angle_of_attack.scale": 1.02,
+                "guidance.bank.start_time": 12.0,
+            },
+        )
+    )
+    assert rows["guidance.bank.end_value"] == "78.5 deg"
+    assert rows["guidance.angle_of_attack.angle_of_attack[2]"] == "28.6479 deg"
+    assert rows["guidance.angle_of_attack.scale"] == "1.02"
+    assert rows["guidance.bank.start_time"] == "12 s"

@@ -88,16 +88,35 @@ def cmd_run(args: argparse.Namespace) -> int:
     return _report_failure(result)
 
 
-def _parameter_rows(parameters: dict[str, float]) -> list[tuple[str, str]]:
-    """Targeted parameters with units: angles in degrees, scale factors bare."""
+def _si_unit(model: Any, key_path: str) -> str | None:
+    """The SI unit of the case key at ``key_path`` (``"guidance.bank.end_value"``,
+    ``"...angle_of_attack[2]"``), read from the schema's annotation; None if unknown."""
+    from spaceflight.mission.quantity import Unit
+
+    node, unit = model, None
+    for part in key_path.split("."):
+        name = part.split("[")[0]
+        fields = getattr(type(node), "model_fields", {})
+        if name not in fields:
+            return None
+        unit = next((m.si for m in fields[name].metadata if isinstance(m, Unit)), "")
+        node = getattr(node, name)
+    return unit
+
+
+def _parameter_rows(model: Any, parameters: dict[str, float]) -> list[tuple[str, str]]:
+    """Targeted parameters with their units (angles in degrees), from the case schema."""
     import math
 
     rows = []
     for name, value in parameters.items():
-        if name.endswith("_scale"):
-            rows.append((name, f"{value:.6g}"))
-        else:
+        unit = _si_unit(model, name)
+        if unit is None:  # a parameter name rather than a key path
+            unit = "" if name.endswith("scale") else "rad"
+        if unit == "rad":
             rows.append((name, f"{math.degrees(value):.6g} deg"))
+        else:
+            rows.append((name, f"{value:.6g} {unit}".rstrip()))
     return rows
 
 
@@ -122,7 +141,9 @@ def cmd_target(args: argparse.Namespace) -> int:
         ]
         if details:
             console.print(", ".join(details), markup=False)
-        print_mapping(console, "parameters", _parameter_rows(dict(outcome.parameters)))
+        print_mapping(
+            console, "parameters", _parameter_rows(loaded.model, dict(outcome.parameters))
+        )
         print_mapping(console, "miss (achieved - target)", dict(outcome.miss).items())
         margins = [
             (f"{name} [{_MARGIN_UNITS.get(name, 'SI')}]", value)

@@ -173,7 +173,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _dispatch(args)
         except BaseException as problem:  # noqa: BLE001 - every error becomes a message
             if interrupted[0] or isinstance(problem, KeyboardInterrupt):
-                _error("interrupted; the output folder keeps its previous complete set")
+                _error(
+                    "interrupted (an output folder being written keeps its previous "
+                    "complete set)"
+                )
                 return EXIT_INTERRUPTED
             if isinstance(problem, SystemExit):
                 raise
