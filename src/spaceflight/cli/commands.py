@@ -91,17 +91,34 @@ def cmd_run(args: argparse.Namespace) -> int:
 def _si_unit(model: Any, key_path: str) -> str | None:
     """The SI unit of the case key at ``key_path`` (``"guidance.bank.end_value"``,
     ``"...angle_of_attack[2]"``), read from the schema's annotation; None if unknown."""
-    from spaceflight.mission.quantity import Unit
-
     node, unit = model, None
     for part in key_path.split("."):
         name = part.split("[")[0]
         fields = getattr(type(node), "model_fields", {})
         if name not in fields:
             return None
-        unit = next((m.si for m in fields[name].metadata if isinstance(m, Unit)), "")
+        unit = _unit_in(list(fields[name].metadata), fields[name].annotation)
         node = getattr(node, name)
     return unit
+
+
+def _unit_in(metadata: list[Any], annotation: Any) -> str:
+    """The ``Unit`` of a field: in its metadata or inside its (optional) annotation."""
+    import typing
+
+    from spaceflight.mission.quantity import Unit
+
+    for item in metadata:
+        if isinstance(item, Unit):
+            return item.si
+    for item in getattr(annotation, "__metadata__", ()):
+        if isinstance(item, Unit):
+            return item.si
+    for arg in typing.get_args(annotation):
+        found = _unit_in([], arg)
+        if found:
+            return found
+    return ""
 
 
 def _parameter_rows(model: Any, parameters: dict[str, float]) -> list[tuple[str, str]]:
