@@ -161,7 +161,30 @@ def test_every_shipped_case_survives_a_write_and_read(name: str, tmp_path: Path)
     from spaceflight.io.casefile import write_case
 
     loaded = api.read_case(name)
-    path = write_case(tmp_path / f"{name}.toml", loaded.raw)
+    path = write_case(tmp_path / f"{name}.toml", loaded.raw, data_dir=loaded.folder)
     again = api.read_case(path)
-    assert again.raw == loaded.raw
-    assert again.model == loaded.model
+    assert _normalised(again.model.model_dump()) == _normalised(loaded.model.model_dump())
+    if not loaded.folder.joinpath(name).is_dir():  # no data files beside the case
+        assert again.raw == loaded.raw
+
+
+def _normalised(value):
+    """Data-file paths resolved, so that the same file compares equal."""
+    if isinstance(value, dict):
+        return {k: _normalised(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_normalised(v) for v in value]
+    if isinstance(value, str) and Path(value).is_absolute():
+        return str(Path(value).resolve())
+    return value
+
+
+def test_no_import_by_string_in_the_package() -> None:
+    """Kinds are imported by plain statements that import-linter sees (no importlib)."""
+    package = Path(spaceflight.__file__).parent
+    offenders = [
+        str(path.relative_to(package))
+        for path in package.rglob("*.py")
+        if "import_module(" in path.read_text() or "__import__(" in path.read_text()
+    ]
+    assert offenders == []

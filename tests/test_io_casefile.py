@@ -420,3 +420,17 @@ def test_union_without_declared_discriminator_is_resolved_by_literal_field() -> 
         validate_case(PlainUnionGuidance, {"bank": {"value": "30 deg"}}, "plain.toml")
     assert info.value.key_path == "bank.type"
     assert "required key is missing; allowed values: 'constant', 'linear'" in str(info.value)
+
+
+def test_written_case_still_finds_its_data_files(tmp_path: Path) -> None:
+    source = tmp_path / "cases"
+    (source / "data").mkdir(parents=True)
+    (source / "data" / "aero.csv").write_text("mach,CL\n0,0\n")
+    raw = {"kind": "toy", "name": "t", "vehicle": {"table": "data/aero.csv", "name": "x.y"}}
+    inside = write_case(source / "targeted" / ".." / "copy.toml", raw, data_dir=source)
+    assert tomllib.loads(inside.read_text())["vehicle"]["table"] == "data/aero.csv"
+    outside = write_case(tmp_path / "elsewhere" / "copy.toml", raw, data_dir=source)
+    moved = tomllib.loads(outside.read_text())["vehicle"]
+    assert moved["table"] == (source / "data" / "aero.csv").resolve().as_posix()
+    assert moved["name"] == "x.y"  # not a file: unchanged
+    assert raw["vehicle"]["table"] == "data/aero.csv"  # the original is untouched

@@ -177,7 +177,7 @@ def cmd_target(args: argparse.Namespace) -> int:
         if outcome.targeted_raw is None:
             error("targeting returned no case to write; --write-case ignored")
             return max(exit_status, EXIT_FAILURE)
-        path = write_case(args.write_case, outcome.targeted_raw)
+        path = write_case(args.write_case, outcome.targeted_raw, data_dir=loaded.folder)
         console.print(f"wrote the targeted case to {path}", soft_wrap=True)
     return exit_status
 

@@ -75,6 +75,11 @@ class LoadedCase:
     source: str
     path: Path | None = None
 
+    @property
+    def folder(self) -> Path:
+        """The folder data files named in the case are relative to."""
+        return Path(str(_cases_dir())) if self.path is None else self.path.parent
+
 
 def _cases_dir() -> Any:
     return resources.files(_CASES_PACKAGE).joinpath(_CASES_FOLDER)
@@ -396,8 +401,30 @@ def case_to_toml(raw: Mapping[str, Any], overrides: Mapping[str, Any] | None = N
     return dumps(ordered)
 
 
+def _rebased(value: Any, data_dir: Path, new_dir: Path) -> Any:
+    """``value`` with every relative data-file path (a string naming an existing file
+    under ``data_dir``) rewritten for a case file in ``new_dir``: relative when the data
+    file lies inside ``new_dir``, absolute otherwise."""
+    if isinstance(value, Mapping):
+        return {key: _rebased(item, data_dir, new_dir) for key, item in value.items()}
+    if isinstance(value, list):
+        return [_rebased(item, data_dir, new_dir) for item in value]
+    if not isinstance(value, str) or not Path(value).suffix or Path(value).is_absolute():
+        return value
+    candidate = data_dir / value
+    if not candidate.is_file():
+        return value
+    resolved, base = candidate.resolve(), new_dir.resolve()
+    if resolved.is_relative_to(base):
+        return resolved.relative_to(base).as_posix()
+    return resolved.as_posix()
+
+
 def write_case(
-    path: str | Path, raw: Mapping[str, Any], overrides: Mapping[str, Any] | None = None
+    path: str | Path,
+    raw: Mapping[str, Any],
+    overrides: Mapping[str, Any] | None = None,
+    data_dir: str | Path | None = None,
 ) -> Path:
     """Write a raw case dictionary (with optional overrides) to a TOML case file.
 
@@ -409,6 +436,10 @@ def write_case(
         A raw case dictionary.
     overrides : mapping of str to Any, optional
         Dotted key path to new raw value.
+    data_dir : str or pathlib.Path, optional
+        The folder the case's relative data-file paths are relative to
+        (:attr:`LoadedCase.folder`); they are rewritten relative to the new file's
+        folder, so that the written case still finds its data files.
 
     Returns
     -------
@@ -421,6 +452,8 @@ def write_case(
         If the file cannot be written (its folder is a file, not writable, disk full).
     """
     target = Path(path)
+    if data_dir is not None:
+        raw = _rebased(raw, Path(data_dir), target.parent if str(target.parent) else Path("."))
     text = case_to_toml(raw, overrides)
     staging = target.with_name(f".{target.name}.{os.getpid()}.tmp")
     try:
