@@ -185,3 +185,15 @@ def test_czml_holds_time_tagged_cartographic_positions(tmp_path: Path) -> None:
         trajectory_to_czml(frame, "glide", datetime(2024, 3, 1))
     with pytest.raises(ValueError, match="altitude_m"):
         trajectory_to_czml(frame.drop(columns="altitude_m"), "glide", epoch)
+
+
+def test_spawned_bodies_are_written_beside_the_trajectory(tmp_path: Path) -> None:
+    base = _result()
+    body = pd.DataFrame({"time_s": [0.0, 5.0], "altitude_m": [60e3, 0.0]})
+    result = Result(base.case_name, base.kind, base.trajectory, base.summary,
+                    extras={"bodies": {"stage 1": body}})
+    write_result(result, tmp_path)
+    assert read_summary(tmp_path)["files"] == ["bodies/stage-1.csv", "trajectory.csv"]
+    pd.testing.assert_frame_equal(read_trajectory(tmp_path / "bodies" / "stage-1.csv"), body)
+    write_result(_result(), tmp_path)  # a later run without bodies leaves none behind
+    assert not (tmp_path / "bodies").exists()

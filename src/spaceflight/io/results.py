@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -102,8 +103,8 @@ def stage_trajectory(result: Result, folder: OutputFolder) -> list[str]:
     Parameters
     ----------
     result : spaceflight.simulate.result.Result
-        The run's result; a ``bodies`` attribute, when present, maps each spawned
-        body's name to its trajectory DataFrame.
+        The run's result; ``result.extras["bodies"]``, when present, maps each spawned
+        body's name to its trajectory DataFrame (written as ``bodies/NAME.csv``).
     folder : OutputFolder
         An entered output folder.
 
@@ -118,8 +119,10 @@ def stage_trajectory(result: Result, folder: OutputFolder) -> list[str]:
         If writing fails (disk full, I/O error); nothing is moved into place.
     """
     frames = {TRAJECTORY_FILE: result.trajectory}
-    for name, frame in dict(getattr(result, "bodies", None) or {}).items():
-        frames[f"bodies/{name}.csv"] = frame
+    bodies = dict(result.extras or {}).get("bodies") or {}
+    for name, frame in dict(bodies).items():
+        safe = re.sub(r"[^\w.-]+", "-", str(name)).strip(".-") or "body"
+        frames[f"bodies/{safe}.csv"] = frame
     for name, frame in frames.items():
         try:
             frame.to_csv(folder.stage(name), index=False)
