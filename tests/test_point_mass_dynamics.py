@@ -355,7 +355,7 @@ def test_results_do_not_depend_on_the_output_step() -> None:
     ia = np.clip(np.searchsorted(ta, tb - 1e-7), 0, ta.size - 1)
     same = np.abs(ta[ia] - tb) < 1e-9
     assert same.sum() >= 25
-    cols = [c for c in a.columns if c != "time_s"]
+    cols = [c for c in a.select_dtypes("number").columns if c != "time_s"]
     va, vb = a[cols].to_numpy()[ia[same]], b[cols].to_numpy()[same]
     scale = np.maximum(np.abs(va), 1e-12)
     assert (np.abs(va - vb) / scale).max() < 1e-9

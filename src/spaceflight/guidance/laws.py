@@ -220,40 +220,49 @@ class BankLaw:
 
 @dataclass(frozen=True)
 class ConstantCommand:
-    """Constant commands, each a tunable parameter: ``u_i = c_i``.
+    """A constant command that is a tunable parameter: :math:`u = c`.
 
-    Used for a fixed angle of attack (a rocket flying a zero-lift gravity turn), a fixed
-    bank angle or a throttle setting.
+    Used for a fixed angle of attack (a rocket's zero-lift gravity turn), a fixed bank
+    angle or a throttle setting.
 
     Parameters
     ----------
     key : str
-        Case-file key of the section (``guidance.throttle``).
-    values : mapping of str to float
-        Control name -> value (SI).
-    units : mapping of str to str, optional
-        Control name -> SI unit (``"rad"``, ``"1"``); default ``"1"``.
+        Case-file key of the section holding the value (``vehicle.propulsion``).
+    control : str
+        The control set (``throttle``).
+    parameter : str
+        The value's key in that section (``throttle``), its parameter name.
+    value : float
+        Nominal value, SI.
+    unit : str
+        SI unit of the value (``"rad"``, ``"1"``).
+    lower, upper : float
+        Declared bounds.
     """
 
     key: str
-    values: tuple[tuple[str, float], ...]
-    units: tuple[tuple[str, str], ...] = ()
+    control: str
+    parameter: str
+    value: float
+    unit: str = "1"
+    lower: float = -math.inf
+    upper: float = math.inf
 
     @property
     def controls(self) -> tuple[str, ...]:
-        """The controls set."""
-        return tuple(name for name, _ in self.values)
+        """The control set."""
+        return (self.control,)
 
     def parameter_layout(self) -> Layout:
-        """One parameter per control, named after it, nominal its value."""
-        units = dict(self.units)
+        """The one parameter, nominal :attr:`value`."""
+        scale = max(abs(self.value), 1e-2)
         return Layout(
-            Variable(name, units.get(name, "1"), max(abs(value), 1e-3), nominal=value)
-            for name, value in self.values
+            [Variable(self.parameter, self.unit, scale, self.lower, self.upper, self.value)]
         )
 
     def command(
         self, cond: Mapping[str, Expression], g: Mapping[str, Expression]
     ) -> dict[str, Expression]:
         """``{control: c}``."""
-        return {name: g[name] for name in self.controls}
+        return {self.control: g[self.parameter]}

@@ -217,9 +217,9 @@ def orbit_initial_state(
 
 
 def initial_state(case: PointMassCase, model: PointMassModel) -> InitialState:
-    """The run's start state for a validated case."""
+    """The run's start state for a validated case (the first phase's vehicle mass)."""
     spec = case.initial
-    mass = case.vehicle.mass
+    mass = case.vehicle_of(case.phase_specs()[0]).mass
     era0 = case.environment.earth_rotation_angle
     if isinstance(spec, OrbitInitial):
         return orbit_initial_state(spec, model, mass, era0)

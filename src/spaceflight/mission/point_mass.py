@@ -11,61 +11,46 @@ from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
+from spaceflight.mission.phases import PhaseEventSpec, PhaseName
 from spaceflight.mission.quantity import (
     Angle,
     AngleList,
     AngularRate,
-    Area,
     CaseModel,
     HeatFlux,
     Length,
-    Mass,
     Pressure,
     Speed,
     Time,
     Unit,
 )
+from spaceflight.mission.vehicle_spec import HeatingSpec, VehicleSpec  # noqa: F401 (re-export)
 
 
 class EnvironmentSpec(CaseModel):
     """Central body, gravity and atmosphere.
 
     ``body``: ``"reentry-study"`` (seed 001 Table 1: 6378.135 / 6356.912 km,
-    mu 398602 km^3/s^2, J2 0.0010827), ``"wgs84"`` or ``"sphere"`` (WGS-84 equatorial
-    radius, spherical).
+    mu 398602 km^3/s^2, J2 0.0010827), ``"wgs84"`` or ``"sphere"`` (radius
+    ``sphere_radius``, default the WGS-84 equatorial radius). ``atmosphere``: ``us76``,
+    ``isa``, ``exponential`` (constants ``surface_density`` and ``scale_height``) or
+    ``vacuum``.
     """
 
     body: Literal["reentry-study", "wgs84", "sphere"] = "reentry-study"
     gravity: Literal["point-mass", "j2", "j2-j4"] = "j2"
-    atmosphere: Literal["us76", "isa", "exponential"] = "us76"
+    atmosphere: Literal["us76", "isa", "exponential", "vacuum"] = "us76"
     rotation_rate: AngularRate = 7.292115e-5
     earth_rotation_angle: Angle = 0.0
+    sphere_radius: Annotated[Length, Field(gt=0.0)] | None = None
+    surface_density: Annotated[float, Unit("kg/m**3"), Field(gt=0.0)] = 1.225
+    scale_height: Annotated[Length, Field(gt=0.0)] = 7200.0
 
-
-class HeatingSpec(CaseModel):
-    """Convective heat-flux law.
-
-    ``power``: :math:`q = C\\rho^n V^m` (the re-entry study's law; C in SI for q in
-    W/m^2); ``sutton-graves``: :math:`q = k\\sqrt{\\rho/R_n}V^3`.
-    """
-
-    law: Literal["power", "sutton-graves"] = "power"
-    coefficient: float = 1.64e-4
-    density_exponent: float = 0.5
-    velocity_exponent: float = 3.0
-    nose_radius: Length | None = None
-
-
-class VehicleSpec(CaseModel):
-    """Vehicle: mass, reference area and aerodynamic database."""
-
-    aerodynamics: Literal["hermes"] = "hermes"
-    mass: Annotated[Mass, Field(gt=0.0)] = 16000.0
-    reference_area: Annotated[Area, Field(gt=0.0)] = 73.0
-    reference_length: Annotated[Length, Field(gt=0.0)] = 10.0
-    aero_interpolation: Literal["linear", "smooth"] = "linear"
-    aero_out_of_range: Literal["clamp", "error"] = "clamp"
-    heating: HeatingSpec = HeatingSpec()
+    @model_validator(mode="after")
+    def _sphere(self) -> EnvironmentSpec:
+        if self.sphere_radius is not None and self.body != "sphere":
+            raise ValueError(f"sphere_radius applies to body = 'sphere', not {self.body!r}")
+        return self
 
 
 class OrbitInitial(CaseModel):
@@ -175,22 +160,32 @@ class BankSpec(CaseModel):
         return self
 
 
-class GuidanceSpec(CaseModel):
-    """Angle-of-attack schedule and bank law."""
+class ConstantAoa(CaseModel):
+    """A constant angle of attack (a rocket's zero-lift gravity turn: 0 deg)."""
 
-    angle_of_attack: AoaSchedule
+    type: Literal["constant"] = "constant"
+    value: Angle = 0.0
+
+
+class GuidanceSpec(CaseModel):
+    """Angle-of-attack law (Mach table or constant) and bank law."""
+
+    angle_of_attack: Annotated[AoaSchedule | ConstantAoa, Field(discriminator="type")] = (
+        ConstantAoa()
+    )
     bank: BankSpec = BankSpec()
 
 
 class EventsSpec(CaseModel):
     """Events that end the phase or are recorded.
 
-    The run ends at the target altitude (``target_reached``), at ground impact, at a
-    skip-out when ``stop_at_skip_out`` is true, or at ``max_time``.
+    The run ends at the target altitude (``target_reached``, when one is given), at
+    ground impact, at a skip-out when ``stop_at_skip_out`` is true, or at ``max_time``.
+    In a multi-phase case these apply in every phase; ``max_time`` is mission time.
     """
 
-    target_altitude: Length | None = 10e3
-    target_mach: float | None = 0.85
+    target_altitude: Length | None = None
+    target_mach: float | None = None
     impact_altitude: Length = 0.0
     skip_out: bool = True
     stop_at_skip_out: bool = False
@@ -272,8 +267,29 @@ class TargetingSpec(CaseModel):
         return self
 
 
+class PhaseSpec(CaseModel):
+    """One phase of a multi-phase case (see :mod:`spaceflight.mission.phases`).
+
+    ``vehicle``, ``guidance`` and ``constraints``, when given, replace the case's
+    top-level sections for this phase; ``events`` add to the case's ``[events]``.
+    ``max_duration`` bounds the phase's own duration.
+    """
+
+    name: PhaseName
+    description: str = ""
+    vehicle: VehicleSpec | None = None
+    guidance: GuidanceSpec | None = None
+    constraints: ConstraintsSpec | None = None
+    events: list[PhaseEventSpec] = []
+    max_duration: Annotated[Time, Field(gt=0.0)] | None = None
+
+
 class PointMassCase(CaseModel):
-    """A 3-DoF point-mass case: vehicle + environment + initial state + one phase."""
+    """A 3-DoF point-mass case: vehicle + environment + initial state + phases.
+
+    Without ``[[phases]]`` the case is one phase made of its top-level sections. With
+    them, the mission starts in the first phase listed; ``goto`` events move it on.
+    """
 
     kind: Literal["point-mass"] = "point-mass"
     name: str
@@ -281,8 +297,48 @@ class PointMassCase(CaseModel):
     environment: EnvironmentSpec = EnvironmentSpec()
     vehicle: VehicleSpec = VehicleSpec()
     initial: Annotated[OrbitInitial | SphericalInitial, Field(discriminator="type")]
-    guidance: GuidanceSpec
+    guidance: GuidanceSpec = GuidanceSpec()
     events: EventsSpec = EventsSpec()
     constraints: ConstraintsSpec = ConstraintsSpec()
     simulation: SimulationSpec = SimulationSpec()
     targeting: TargetingSpec | None = None
+    phases: list[PhaseSpec] = []
+
+    @model_validator(mode="after")
+    def _phase_links(self) -> PointMassCase:
+        names = [ph.name for ph in self.phases]
+        duplicates = sorted({n for n in names if names.count(n) > 1})
+        if duplicates:
+            raise ValueError(f"phase names must be unique; repeated: {duplicates}")
+        for i, phase in enumerate(self.phases):
+            for j, ev in enumerate(phase.events):
+                links = [("target", ev.target)]
+                if ev.spawn is not None:
+                    links.append(("spawn.phase", ev.spawn.phase))
+                for key, target in links:
+                    if target is not None and target not in names:
+                        raise ValueError(
+                            f"phases[{i}].events[{j}].{key}: no phase named {target!r}; "
+                            f"phases are {', '.join(names)}"
+                        )
+        return self
+
+    def phase_specs(self) -> list[PhaseSpec]:
+        """The phases; a case without ``[[phases]]`` is one phase named ``"flight"``."""
+        return list(self.phases) or [PhaseSpec(name="flight")]
+
+    def phase(self, name: str) -> PhaseSpec:
+        """The phase called ``name``."""
+        return next(ph for ph in self.phase_specs() if ph.name == name)
+
+    def vehicle_of(self, phase: PhaseSpec) -> VehicleSpec:
+        """The vehicle flown in ``phase`` (its own, or the case's)."""
+        return phase.vehicle or self.vehicle
+
+    def guidance_of(self, phase: PhaseSpec) -> GuidanceSpec:
+        """The guidance of ``phase`` (its own, or the case's)."""
+        return phase.guidance or self.guidance
+
+    def constraints_of(self, phase: PhaseSpec) -> ConstraintsSpec:
+        """The monitored constraints of ``phase`` (its own, or the case's)."""
+        return phase.constraints or self.constraints

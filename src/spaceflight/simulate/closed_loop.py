@@ -2,13 +2,14 @@
 
 The engine integrates ``xdot = F(t, x, P)`` with one parameter vector ``P``:
 
-.. math:: P = [\\,p_{dyn};\\ p_{law,1};\\ \\dots;\\ p_{law,n};\\ m\\,]
+.. math:: P = [\\,p_{dyn};\\ p_{law,1};\\ \\dots;\\ p_{law,n};\\ m;\\ c\\,]
 
 where :math:`p_{dyn}` are the dynamics' parameters, :math:`p_{law,i}` each law's
-declared parameters under its key path (``guidance.bank.start_value``) and :math:`m` the
-phase's discrete modes (``bank_sign``). :attr:`ClosedLoop.parameters` is the layout of the
-*continuous* part that targeting, optimisation and dispersions may free or vary by key
-path; the modes are not in it (events flip them).
+declared parameters under its key path (``guidance.bank.start_value``), :math:`m` the
+phase's discrete modes (``bank_sign``) and :math:`c` the phase constants set when the
+phase begins (``phase.start_time``, ``phase.start_mass``). :attr:`ClosedLoop.parameters`
+is the layout of the *continuous* part that targeting, optimisation and dispersions may
+free or vary by key path; the modes and constants are not in it (events flip the modes).
 
 Controls that no law sets take the dynamics' nominal control values.
 """
@@ -44,6 +45,8 @@ class ClosedLoop:
         The continuous parameters (dynamics' names, then the laws' key paths).
     modes : Layout
         The discrete modes with their initial values.
+    constants : Layout
+        Phase constants (set by the mission layer when the phase begins).
     system : OdeSystem
         ``rhs/events/outputs(t, x, P)`` with ``P = [parameters; modes]``.
     controls : casadi.Function
@@ -54,13 +57,14 @@ class ClosedLoop:
     laws: tuple[Law, ...]
     parameters: Layout
     modes: Layout
+    constants: Layout
     system: OdeSystem
     controls: ca.Function
 
     @property
     def vector_layout(self) -> Layout:
-        """Layout of the engine's parameter vector ``P`` (parameters, then modes)."""
-        return self.parameters + self.modes
+        """Layout of the engine's parameter vector ``P`` (parameters, modes, constants)."""
+        return self.parameters + self.modes + self.constants
 
     def nominal_vector(self, values: Mapping[str, float] | None = None) -> np.ndarray:
         """``P`` at nominal values, with ``values`` (key path -> SI) substituted."""
@@ -76,6 +80,7 @@ def close_loop(
     laws: Sequence[Law],
     events: EventBuilder | None = None,
     name: str = "phase",
+    constants: Layout | None = None,
 ) -> ClosedLoop:
     """Compose ``dynamics`` with ``laws`` into the engine's ``(t, x, P)`` Functions.
 
@@ -90,6 +95,8 @@ def close_loop(
         name and the outputs by column name).
     name : str
         Prefix of the generated Functions.
+    constants : Layout, optional
+        Phase constants, visible to laws and events by name.
 
     Returns
     -------
@@ -118,7 +125,8 @@ def close_loop(
     for law in laws:
         mode_values |= law_modes(law)
     modes = Layout(Variable(m, "1", nominal=v) for m, v in mode_values.items())
-    layout = params + modes
+    constants = constants if constants is not None else Layout()
+    layout = params + modes + constants
 
     t = ca.SX.sym("t")
     x = dynamics.state.symbols("x")
@@ -126,7 +134,7 @@ def close_loop(
     named = layout.split(big_p)
     p_dyn = dynamics.parameters.join({n: named[n] for n in dynamics.parameters.names})
     xs, ps = dynamics.state.split(x), dynamics.parameters.split(p_dyn)
-    signals = dynamics.signals(t, xs, ps) | {m: named[m] for m in modes.names}
+    signals = dynamics.signals(t, xs, ps) | {m: named[m] for m in modes.names + constants.names}
     u = dict(dynamics.control.split(ca.DM(dynamics.control.nominal)))
     law_event_list = []
     for law in laws:
@@ -158,4 +166,4 @@ def close_loop(
         event_specs=tuple(specs),
     )
     controls = ca.Function(f"{name}_controls", args, [u_vec], names, ["u"])
-    return ClosedLoop(dynamics, tuple(laws), params, modes, system, controls)
+    return ClosedLoop(dynamics, tuple(laws), params, modes, constants, system, controls)

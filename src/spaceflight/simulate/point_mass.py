@@ -1,28 +1,25 @@
-"""Run a point-mass case: initial state, integration, sampling, summary."""
+"""Run a point-mass case: initial state, the mission's phases and bodies, summary."""
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 import pandas as pd
 
+from spaceflight.environment.geodesic import geodetic_from_geocentric_latitude, inverse_geodesic
 from spaceflight.environment.shapes import Spheroid
 from spaceflight.mission.initial_state import initial_state
 from spaceflight.mission.point_mass import PointMassCase
-from spaceflight.simulate.engine import (
-    Compiled,
-    Integration,
-    compile_system,
-    integrate,
-    peak,
-    sample,
-)
-from spaceflight.simulate.integrators import IntegratorSettings
+from spaceflight.simulate.engine import Integration, peak
+from spaceflight.simulate.mission import Flight, Spawn, fly, settings_of
 from spaceflight.simulate.point_mass_build import PointMassSystem, build_system
 from spaceflight.simulate.result import ConstraintReport, Result, make_summary
 
-#: constraint name -> (trajectory column, case field)
+__all__ = ["constraint_reports", "run_point_mass_case", "settings_of"]
+
+#: constraint name -> trajectory column
 _CONSTRAINTS = {
     "heat_flux": "heat_flux_W_m2",
     "dynamic_pressure": "dynamic_pressure_Pa",
@@ -30,108 +27,131 @@ _CONSTRAINTS = {
 }
 
 
-def settings_of(case: PointMassCase) -> IntegratorSettings:
-    """Integrator settings declared by the case."""
-    s = case.simulation
-    return IntegratorSettings(
-        method=s.integrator, rtol=s.rtol, atol=s.atol, step=s.step, max_step=s.max_step
-    )
+def constraint_reports(flight: Flight) -> list[ConstraintReport]:
+    """Peak value and time of each monitored path constraint over a flight.
 
-
-def constraint_reports(
-    system: PointMassSystem, run: Integration, trajectory: pd.DataFrame, compiled: Compiled
-) -> list[ConstraintReport]:
-    """Peak value and time of each monitored path constraint.
-
-    Parameters
-    ----------
-    system : PointMassSystem
-    run : Integration
-        The accepted points of the run.
-    trajectory : pandas.DataFrame
-        The sampled trajectory (its maxima are candidates too).
-    compiled : Compiled
-        The run's compiled Functions.
-
-    Returns
-    -------
-    list of ConstraintReport
-        Peaks located by :func:`spaceflight.simulate.engine.peak`: they do not depend on
-        the output step.
+    Each phase's peak is located by :func:`spaceflight.simulate.engine.peak` (it does
+    not depend on the output step); a constraint monitored in several phases with the
+    same limit is reported once, at its largest peak, and with different limits once
+    per phase (``"heat_flux (stage-2)"``).
     """
+    found: dict[str, list[tuple[str, float, float, float]]] = {}
+    for flown in flight.phases:
+        limits = flown.system.case.constraints_of(flown.system.phase)
+        trajectory = flown.trajectory
+        for name, column in _CONSTRAINTS.items():
+            limit = getattr(limits, name)
+            if limit is None or trajectory.empty:
+                continue
+            sampled = (trajectory["time_s"].to_numpy(), trajectory[column].to_numpy())
+            value, time = peak(flown.system.functions, flown.run, column, flown.compiled, sampled)
+            found.setdefault(name, []).append((flown.name, float(limit), value, time))
     reports = []
-    for name, column in _CONSTRAINTS.items():
-        limit = getattr(system.case.constraints, name)
-        if limit is None or trajectory.empty:
-            continue
-        sampled = (trajectory["time_s"].to_numpy(), trajectory[column].to_numpy())
-        value, time = peak(system.functions, run, column, compiled, sampled)
-        reports.append(ConstraintReport(name, float(limit), value, time))
+    for name, peaks in found.items():
+        if len({limit for _, limit, _, _ in peaks}) == 1:
+            _, limit, value, time = max(peaks, key=lambda item: item[2])
+            reports.append(ConstraintReport(name, limit, value, time))
+        else:
+            reports += [ConstraintReport(f"{name} ({ph})", lim, v, t) for ph, lim, v, t in peaks]
     return reports
 
 
-def simulate_system(
-    system: PointMassSystem,
-    x0: np.ndarray,
-    parameters: np.ndarray | None = None,
-    progress: Callable[[float], None] | None = None,
-) -> tuple[Integration, pd.DataFrame, Compiled]:
-    """Integrate a built system from ``x0`` and sample its outputs.
+def _phase_summaries(flight: Flight) -> list[dict[str, Any]]:
+    """``{name, start_time_s, end_time_s, end_event, final}`` of each phase flown."""
+    out = []
+    for flown in flight.phases:
+        numeric = flown.trajectory.select_dtypes("number")
+        events = flown.run.events
+        out.append(
+            {
+                "name": flown.name,
+                "start_time_s": float(flown.run.times[0]),
+                "end_time_s": float(flown.run.times[-1]),
+                "end_event": events[-1].name if events else None,
+                "final": {c: _finite(v) for c, v in numeric.iloc[-1].items()},
+            }
+        )
+    return out
 
-    Parameters
-    ----------
-    system : PointMassSystem
-    x0 : numpy.ndarray
-        Initial state in the formulation's layout, SI.
-    parameters : numpy.ndarray, optional
-        Parameter vector (``system.parameter_names``); nominal when omitted.
-    progress : callable, optional
-        ``progress(t)`` with the simulated time [s] after each chunk of steps.
 
-    Returns
-    -------
-    run : Integration
-        Accepted points, events, failure.
-    trajectory : pandas.DataFrame
-        Outputs every ``simulation.output_step`` plus every event time.
-    compiled : Compiled
-        The compiled Functions used.
-    """
-    case = system.case
-    fns = system.functions
-    settings = settings_of(case)
-    compiled = compile_system(fns, settings)
-    p = system.nominal_parameters() if parameters is None else np.asarray(parameters, float)
-    run = integrate(
-        fns, x0, p, case.events.max_time, settings, progress=progress, compiled=compiled
-    )
-    times, outputs = sample(fns, run, case.simulation.output_step, compiled)
-    trajectory = pd.DataFrame(outputs, columns=list(fns.output_names))
-    trajectory["time_s"] = times
-    return run, trajectory, compiled
+def _finite(value: Any) -> float | None:
+    f = float(value)
+    return f if np.isfinite(f) else None
+
+
+def _body_summary(
+    spawn: Spawn, flight: Flight, origin: tuple[float, float], shape: Spheroid
+) -> dict[str, Any]:
+    """The summary entry of a spawned body: apogee, end, impact point from the origin."""
+    trajectory = flight.trajectory
+    last = trajectory.iloc[-1]
+    lat = geodetic_from_geocentric_latitude(shape, np.radians(float(last["latitude_deg"])))
+    lon = np.radians(float(last["longitude_deg"]))
+    distance, azimuth = inverse_geodesic(shape, origin[0], origin[1], lat, lon)
+    end = flight.events[-1] if flight.events else None
+    return {
+        "name": spawn.name,
+        "parent_phase": spawn.parent_phase,
+        "spawn_time_s": spawn.time,
+        "end_event": end.name if end else None,
+        "end_time_s": float(last["time_s"]),
+        "apogee_altitude_m": float(trajectory["altitude_m"].max()),
+        "impact_latitude_deg": float(np.degrees(lat)),
+        "impact_longitude_deg": float(last["longitude_deg"]),
+        "impact_downrange_km": distance / 1e3,
+        "impact_azimuth_deg": float(np.degrees(azimuth)),
+        "failure": flight.failure,
+    }
+
+
+def _fly_children(
+    case: PointMassCase, parent: Flight, depth: int = 0
+) -> list[tuple[Spawn, Flight]]:
+    """Fly every body spawned during ``parent`` (and theirs), each on its own."""
+    out = []
+    for spawn in parent.spawns:
+        child = fly(case, spawn.state, spawn.time, spawn.phase, spawn.name)
+        out.append((spawn, child))
+        if depth < 8:
+            out += _fly_children(case, child, depth + 1)
+    return out
 
 
 def run_point_mass_case(
     case: PointMassCase, progress: Callable[[float], None] | None = None
 ) -> Result:
-    """Run a point-mass case and return its :class:`Result`.
+    """Run a point-mass case (one phase or several) and return its :class:`Result`.
 
-    The trajectory holds the DESIGN.md point-mass columns; the summary adds
-    ``initial_state`` (the computed interface state), ``target`` (altitude and Mach at
-    the end against the targets), ``downrange_km`` and ``warnings`` (aerodynamic-table
-    range reports for ``out_of_range = "clamp"``).
+    The trajectory holds the DESIGN.md point-mass columns and ``phase``; the summary
+    adds ``initial_state`` (the computed start state), ``target`` (altitude and Mach at
+    the end against the targets), ``downrange_km``, ``phases`` (each phase's start, end
+    and final state), ``bodies`` (each spawned body's end and impact point, distances
+    from the mission's start on the case's spheroid) and ``warnings`` (aerodynamic-table
+    and atmosphere range reports). Spawned bodies' trajectories are in
+    ``Result.extras["bodies"]`` (name -> DataFrame).
     """
-    system = build_system(case)
-    start = initial_state(case, system.model)
+    first = build_system(case)
+    start = initial_state(case, first.model)
     x0 = start.state_vector(case.simulation.formulation)
-    run, trajectory, compiled = simulate_system(system, x0, progress=progress)
-    aero = system.model.aero
-    report = aero.check_range(
-        trajectory["mach"].to_numpy(),
-        np.radians(trajectory["angle_of_attack_deg"].to_numpy()),
-        time=trajectory["time_s"].to_numpy(),
-    )
+    flight = fly(case, x0, 0.0, progress=progress)
+    children = _fly_children(case, flight)
+    trajectory = flight.trajectory
+    warnings: list[str] = []
+    for flown in flight.phases:
+        t = flown.trajectory
+        report = flown.system.model.aero.check_range(
+            t["mach"].to_numpy(),
+            np.radians(t["angle_of_attack_deg"].to_numpy()),
+            time=t["time_s"].to_numpy(),
+        )
+        warnings += report.warnings
+    warnings += _atmosphere_warnings(first, trajectory)
     final = trajectory.iloc[-1]
+    origin = (
+        geodetic_from_geocentric_latitude(first.model.shape, start.latitude),
+        start.longitude,
+    )
+    last_phase = flight.phases[-1].run
     extra = {
         "initial_state": start.summary(),
         "target": {
@@ -139,26 +159,26 @@ def run_point_mass_case(
             "mach": case.events.target_mach,
             "final_altitude_m": float(final["altitude_m"]),
             "final_mach": float(final["mach"]),
-            "met": _target_met(case, run, final),
+            "met": _target_met(case, last_phase, final),
         },
-        "downrange_km": _downrange_km(trajectory, system.model.shape),
+        "downrange_km": _downrange_km(trajectory, first.model.shape),
         "integration": {
-            "accepted_steps": int(len(run.times) - 1),
-            "rejected_steps": run.steps_rejected,
+            "accepted_steps": int(sum(len(p.run.times) - 1 for p in flight.phases)),
+            "rejected_steps": int(sum(p.run.steps_rejected for p in flight.phases)),
             "method": case.simulation.integrator,
             "formulation": case.simulation.formulation,
         },
-        "warnings": report.warnings + _atmosphere_warnings(system, trajectory),
+        "phases": _phase_summaries(flight),
+        "bodies": [_body_summary(s, f, origin, first.model.shape) for s, f in children],
+        "warnings": warnings,
     }
     summary = make_summary(
-        case.name,
-        trajectory,
-        run.events,
-        constraint_reports(system, run, trajectory, compiled),
-        extra,
-        run.failure,
+        case.name, trajectory, flight.events, constraint_reports(flight), extra, flight.failure
     )
-    return Result(case.name, "point-mass", trajectory, summary, run.failure)
+    bodies = {s.name: f.trajectory for s, f in children}
+    return Result(
+        case.name, "point-mass", trajectory, summary, flight.failure, extras={"bodies": bodies}
+    )
 
 
 def _atmosphere_warnings(system: PointMassSystem, trajectory: pd.DataFrame) -> list[str]:

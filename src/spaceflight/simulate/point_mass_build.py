@@ -1,8 +1,10 @@
-"""Build the models and the closed-loop system of a point-mass case.
+"""Build the closed-loop system of one phase of a point-mass case.
 
-case (validated) -> :class:`PointMassSystem`: the physical model, guidance laws, the
-parameter layout, and the CasADi Functions for the right-hand side, events and outputs.
-The same :class:`PointMassSystem` serves a single run, batches and the targeting NLP.
+case (validated) + phase -> :class:`PointMassSystem`: the physical model
+(:mod:`~spaceflight.simulate.point_mass_models`), the guidance laws, the phase's events,
+the parameter layout, and the CasADi Functions for the right-hand side, events and
+outputs. The same :class:`PointMassSystem` serves a single run, batches and the
+targeting NLP.
 """
 
 from __future__ import annotations
@@ -11,90 +13,32 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import Any
 
+import casadi as ca
 import numpy as np
 
 from spaceflight.dynamics import point_mass_spherical
-from spaceflight.dynamics.layout import Layout
+from spaceflight.dynamics.layout import Layout, Variable
 from spaceflight.dynamics.point_mass import OUTPUT_NAMES as POINT_MASS_OUTPUTS
 from spaceflight.dynamics.point_mass import PointMassDynamics
 from spaceflight.dynamics.point_mass_model import PointMassModel
-from spaceflight.environment import gravity as gravity_models
-from spaceflight.environment import shapes
 from spaceflight.guidance.base import Law
-from spaceflight.guidance.laws import BankLaw, BankReversal, MachSchedule
-from spaceflight.mission.point_mass import PointMassCase
+from spaceflight.guidance.laws import BankLaw, BankReversal, ConstantCommand, MachSchedule
+from spaceflight.mission.phases import PhaseEventSpec
+from spaceflight.mission.point_mass import GuidanceSpec, PhaseSpec, PointMassCase
+from spaceflight.mission.vehicle_spec import VehicleSpec
 from spaceflight.simulate.closed_loop import ClosedLoop, close_loop
 from spaceflight.simulate.engine import OdeSystem
 from spaceflight.simulate.events import EventSpec
-from spaceflight.vehicle import heating
-from spaceflight.vehicle.hermes import hermes_aero_table
+from spaceflight.simulate.point_mass_models import build_model
+
+#: Phase constants, set when a phase begins: its start time [s] and mass [kg].
+PHASE_CONSTANTS = Layout([Variable("phase.start_time", "s"), Variable("phase.start_mass", "kg")])
+
+#: event actions of the case file -> engine actions
+_ACTIONS = {"stop": "stop", "record": "record", "fail": "failure", "goto": "goto"}
 
 #: The trajectory columns of a point-mass run (DESIGN.md contract plus extras).
 OUTPUT_NAMES = POINT_MASS_OUTPUTS
-
-
-def _environment(case: PointMassCase) -> tuple[shapes.Spheroid, gravity_models.GravityField]:
-    env = case.environment
-    if env.body == "reentry-study":
-        shape, field = shapes.EARTH_REENTRY_TABLE1, gravity_models.EARTH_REENTRY_TABLE1
-    elif env.body == "wgs84":
-        shape, field = shapes.WGS84, gravity_models.EARTH_WGS84_J2
-    else:
-        shape = shapes.sphere(shapes.WGS84.equatorial_radius)
-        field = gravity_models.EARTH_WGS84_J2
-    if env.gravity == "point-mass":
-        field = gravity_models.GravityField(field.mu, field.equatorial_radius)
-    elif env.gravity == "j2":
-        field = gravity_models.GravityField(field.mu, field.equatorial_radius, field.j2)
-    elif env.gravity == "j2-j4":
-        # EGM96/WGS-84 unnormalised J3, J4 (NIMA TR8350.2, 3rd ed., 2000, Table 5.3)
-        field = gravity_models.GravityField(
-            field.mu, field.equatorial_radius, field.j2, -2.5327e-6, -1.6196e-6
-        )
-    return shape, field
-
-
-def _atmosphere(case: PointMassCase):
-    name = case.environment.atmosphere
-    if name == "us76":
-        from spaceflight.environment.us76 import US76
-
-        return US76()
-    if name == "isa":
-        from spaceflight.environment.isa import ISA
-
-        return ISA()
-    from spaceflight.environment.exponential import ExponentialAtmosphere
-
-    return ExponentialAtmosphere()
-
-
-def _heat_flux(case: PointMassCase):
-    spec = case.vehicle.heating
-    if spec.law == "power":
-        return lambda rho, v: heating.power_law_heat_flux(
-            rho, v, spec.coefficient, spec.density_exponent, spec.velocity_exponent
-        )
-    if spec.nose_radius is None:
-        raise ValueError("vehicle.heating.nose_radius is required for law = 'sutton-graves'")
-    return lambda rho, v: heating.sutton_graves_heat_flux(rho, v, spec.nose_radius)
-
-
-def build_model(case: PointMassCase) -> PointMassModel:
-    """The physical model of a point-mass case."""
-    shape, field = _environment(case)
-    v = case.vehicle
-    return PointMassModel(
-        gravity=field,
-        shape=shape,
-        rotation_rate=case.environment.rotation_rate,
-        atmosphere=_atmosphere(case),
-        aero=hermes_aero_table(
-            interpolation=v.aero_interpolation, out_of_range=v.aero_out_of_range
-        ),
-        reference_area=v.reference_area,
-        heat_flux=_heat_flux(case),
-    )
 
 
 @dataclass(frozen=True)
@@ -106,12 +50,20 @@ class PointMassSystem:
     case : PointMassCase
     model : PointMassModel
     laws : tuple of Law
-        Angle-of-attack schedule, bank law (with its reversals), constant commands.
+        Angle-of-attack law, bank law (with its reversals), throttle.
+    phase : PhaseSpec
+        The phase built (the case's one implicit phase by default).
     """
 
     case: PointMassCase
     model: PointMassModel
     laws: tuple[Law, ...]
+    phase: PhaseSpec = PhaseSpec(name="flight")
+
+    @property
+    def vehicle(self) -> VehicleSpec:
+        """The vehicle of the phase."""
+        return self.case.vehicle_of(self.phase)
 
     @property
     def dynamics(self) -> PointMassDynamics:
@@ -144,7 +96,9 @@ class PointMassSystem:
     @cached_property
     def closed_loop(self) -> ClosedLoop:
         """Dynamics, laws and the phase's events composed for the engine."""
-        return close_loop(self.dynamics, self.laws, self._events, name="point_mass")
+        return close_loop(
+            self.dynamics, self.laws, self._events, name="point_mass", constants=PHASE_CONSTANTS
+        )
 
     @property
     def functions(self) -> OdeSystem:
@@ -163,12 +117,42 @@ class PointMassSystem:
 
     def nominal_parameters(self, values: dict[str, float] | None = None) -> np.ndarray:
         """Parameter vector in :attr:`parameter_names` order, nominal values, with
-        ``values`` (key path -> SI) substituted."""
-        return self.closed_loop.nominal_vector(values)
+        ``values`` (key path -> SI) substituted. The phase constants default to a start
+        at t = 0 with the vehicle's declared mass."""
+        start = {"phase.start_mass": self.vehicle.mass} | dict(values or {})
+        return self.closed_loop.nominal_vector(start)
+
+    def _phase_event(self, ev: PhaseEventSpec, c: dict[str, Any]) -> tuple[EventSpec, Any]:
+        """Engine event of a case-file phase event (threshold crossing of one signal)."""
+        signal, threshold = ev.trigger()
+        if signal == "burnout":
+            expr = self._burnout_margin(c)
+        elif signal == "apogee":
+            expr = c["flight_path_angle"]
+        elif signal == "phase_time":
+            expr = c["time"] - c["phase.start_time"] - threshold
+        else:
+            expr = c[signal] - threshold
+        spec = EventSpec(
+            ev.name, ev.crossing(), _ACTIONS[ev.action], message=ev.message, target=ev.target
+        )
+        return spec, expr
+
+    def _burnout_margin(self, c: dict[str, Any]) -> Any:
+        """Positive while the engine burns: propellant left [kg], and, for an engine with
+        a burn time, that time left [s] (the smaller of the two, each normalised)."""
+        left = (c["mass"] - (c["phase.start_mass"] - self.vehicle.propellant_mass)) / max(
+            self.vehicle.propellant_mass, 1.0
+        )
+        engine = self.model.propulsion
+        end = (
+            None if engine is None else engine.burnout_expression(c["time"] - c["phase.start_time"])
+        )
+        return left if end is None else ca.fmin(left, end / max(engine.end_time, 1.0))
 
     def _events(self, c: dict[str, Any]) -> list[tuple[EventSpec, Any]]:
         ev = self.case.events
-        out: list[tuple[EventSpec, Any]] = []
+        out: list[tuple[EventSpec, Any]] = [self._phase_event(e, c) for e in self.phase.events]
         if ev.target_altitude is not None:
             out.append(
                 (EventSpec("target_reached", -1, "stop"), c["altitude"] - ev.target_altitude)
@@ -209,9 +193,7 @@ class PointMassSystem:
                 )
             )
         aero = self.model.aero
-        if getattr(aero, "out_of_range", "clamp") == "error" or (
-            self.case.vehicle.aero_out_of_range == "error"
-        ):
+        if self.vehicle.aero_out_of_range == "error":
             for name, e in zip(
                 aero.limit_names(),
                 aero.limit_expressions(c["mach"], c["angle_of_attack"]),
@@ -227,12 +209,18 @@ class PointMassSystem:
         return out
 
 
-def build_laws(case: PointMassCase) -> tuple[Law, ...]:
-    """The guidance laws a point-mass case declares (its ``[guidance]`` section)."""
-    gd = case.guidance
-    aoa = gd.angle_of_attack
-    schedule = MachSchedule(tuple(aoa.mach), tuple(aoa.angle_of_attack), aoa.offset, aoa.scale)
-    b = gd.bank
+def build_laws(guidance: GuidanceSpec, vehicle: VehicleSpec) -> tuple[Law, ...]:
+    """The laws of a phase: its angle-of-attack and bank laws and the throttle."""
+    aoa = guidance.angle_of_attack
+    if aoa.type == "mach-table":
+        alpha: Law = MachSchedule(
+            tuple(aoa.mach), tuple(aoa.angle_of_attack), aoa.offset, aoa.scale
+        )
+    else:
+        alpha = ConstantCommand(
+            "guidance.angle_of_attack", "angle_of_attack", "value", aoa.value, "rad"
+        )
+    b = guidance.bank
     end_value = b.start_value if b.end_value is None else b.end_value
     start, end = b.bounds()
     if end_value == b.start_value and (end is None or start == end):
@@ -246,9 +234,28 @@ def build_laws(case: PointMassCase) -> tuple[Law, ...]:
             b.reversal_target_longitude,
         )
     bank = BankLaw(b.start_value, end_value, b.variable, start, end, reversal)
-    return (schedule, bank)
+    laws: list[Law] = [alpha, bank]
+    if vehicle.propulsion is not None:
+        laws.append(
+            ConstantCommand(
+                "vehicle.propulsion",
+                "throttle",
+                "throttle",
+                vehicle.propulsion.throttle,
+                "1",
+                0.0,
+                1.0,
+            )
+        )
+    return tuple(laws)
 
 
-def build_system(case: PointMassCase) -> PointMassSystem:
-    """Case -> models and guidance laws (no evaluation happens here)."""
-    return PointMassSystem(case, build_model(case), build_laws(case))
+def build_system(case: PointMassCase, phase: PhaseSpec | None = None) -> PointMassSystem:
+    """Case (and one of its phases; the first by default) -> models and laws.
+
+    No evaluation happens here.
+    """
+    phase = phase or case.phase_specs()[0]
+    vehicle = case.vehicle_of(phase)
+    laws = build_laws(case.guidance_of(phase), vehicle)
+    return PointMassSystem(case, build_model(case, vehicle), laws, phase)

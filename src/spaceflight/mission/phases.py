@@ -1,0 +1,153 @@
+"""Case-file sections of a multi-phase mission: ``[[phases]]`` and their events.
+
+A mission is a sequence of phases. Each phase may declare its own vehicle (mass,
+aerodynamics, propulsion), guidance, constraints and events; what it does not declare
+it takes from the case's top-level sections. An event is a threshold crossing of one
+named signal, with an action:
+
+``stop``
+    the mission ends normally;
+``record``
+    the time is noted and the phase goes on;
+``fail``
+    the mission ends as a failure with ``message``;
+``goto``
+    the phase ends, the state ``jump`` is applied and phase ``target`` begins; with
+    ``spawn``, a child body (a jettisoned stage) starts from the same state with the
+    dropped mass and flies phase ``spawn.phase`` (and the phases it goes to) on its own
+    to its own end.
+
+Example::
+
+    [[phases]]
+    name = "stage-1"
+    [phases.vehicle] ...
+    [[phases.events]]
+    name = "stage-1 burnout"
+    burnout = true
+    action = "goto"
+    target = "stage-2"
+    jump = { drop_mass = "120 kg" }
+    spawn = { name = "stage-1", phase = "spent-stage-1" }
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, model_validator
+
+from spaceflight.mission.quantity import Angle, CaseModel, Length, Mass, Pressure, Speed, Time
+
+PhaseName = Annotated[str, Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", max_length=64)]
+
+#: event trigger keys -> the signal each watches (SI), and its default direction
+TRIGGERS: dict[str, tuple[str, str]] = {
+    "altitude": ("altitude", "falling"),
+    "speed": ("speed", "falling"),
+    "mach": ("mach", "falling"),
+    "mass": ("mass", "falling"),
+    "phase_time": ("phase_time", "rising"),
+    "time": ("time", "rising"),
+    "flight_path_angle": ("flight_path_angle", "falling"),
+    "dynamic_pressure": ("dynamic_pressure", "rising"),
+}
+
+
+class JumpSpec(CaseModel):
+    """State jump applied by a ``goto`` event: drop a mass, or set the mass."""
+
+    drop_mass: Annotated[Mass, Field(gt=0.0)] | None = None
+    mass: Annotated[Mass, Field(gt=0.0)] | None = None
+
+    @model_validator(mode="after")
+    def _one(self) -> JumpSpec:
+        if self.drop_mass is not None and self.mass is not None:
+            raise ValueError("give drop_mass or mass, not both")
+        return self
+
+
+class SpawnSpec(CaseModel):
+    """A child body started by a ``goto`` event (a jettisoned stage).
+
+    It starts from the event's state with ``mass`` (default: the jump's ``drop_mass``)
+    and flies ``phase`` and the phases that phase goes to, until its own end event.
+    """
+
+    name: PhaseName
+    phase: PhaseName
+    mass: Annotated[Mass, Field(gt=0.0)] | None = None
+
+
+class PhaseEventSpec(CaseModel):
+    """One event of a phase: a trigger, a direction and an action.
+
+    Triggers (exactly one): ``altitude``, ``speed``, ``mach``, ``mass``, ``phase_time``
+    (time since the phase began), ``time`` (mission time), ``flight_path_angle``,
+    ``dynamic_pressure`` (a threshold in the signal's unit), ``burnout = true`` (the
+    phase's propellant is used up, or its engine's burn time ends) or ``apogee = true``
+    (the flight-path angle falls through zero). ``direction``: ``falling``, ``rising``
+    or ``either`` (default: rising for times and dynamic pressure, falling otherwise).
+    """
+
+    name: Annotated[str, Field(min_length=1, max_length=64)]
+    altitude: Length | None = None
+    speed: Speed | None = None
+    mach: float | None = None
+    mass: Mass | None = None
+    phase_time: Time | None = None
+    time: Time | None = None
+    flight_path_angle: Angle | None = None
+    dynamic_pressure: Pressure | None = None
+    burnout: bool = False
+    apogee: bool = False
+    direction: Literal["falling", "rising", "either"] | None = None
+    action: Literal["stop", "record", "fail", "goto"] = "stop"
+    target: PhaseName | None = None
+    message: str = ""
+    jump: JumpSpec | None = None
+    spawn: SpawnSpec | None = None
+
+    def trigger(self) -> tuple[str, float | None]:
+        """``(signal or "burnout"/"apogee", threshold in SI or None)``."""
+        if self.burnout:
+            return "burnout", None
+        if self.apogee:
+            return "apogee", None
+        key = next(k for k in TRIGGERS if getattr(self, k) is not None)
+        return TRIGGERS[key][0], float(getattr(self, key))
+
+    def crossing(self) -> int:
+        """Engine direction: -1 falling, +1 rising, 0 either."""
+        if self.direction is not None:
+            return {"falling": -1, "rising": 1, "either": 0}[self.direction]
+        signal, _ = self.trigger()
+        if signal in ("burnout", "apogee"):
+            return -1
+        key = next(k for k, (s, _) in TRIGGERS.items() if s == signal)
+        return -1 if TRIGGERS[key][1] == "falling" else 1
+
+    @model_validator(mode="after")
+    def _consistent(self) -> PhaseEventSpec:
+        given = [k for k in TRIGGERS if getattr(self, k) is not None]
+        given += [k for k in ("burnout", "apogee") if getattr(self, k)]
+        if len(given) != 1:
+            raise ValueError(
+                f"event {self.name!r}: give exactly one trigger of "
+                f"{', '.join([*TRIGGERS, 'burnout', 'apogee'])}; got {given or 'none'}"
+            )
+        if self.action == "goto" and self.target is None:
+            raise ValueError(f"event {self.name!r}: action 'goto' needs a target phase")
+        if self.action != "goto" and (self.target or self.jump or self.spawn):
+            raise ValueError(
+                f"event {self.name!r}: target, jump and spawn apply to action 'goto' only"
+            )
+        if (
+            self.spawn is not None
+            and self.spawn.mass is None
+            and (self.jump is None or self.jump.drop_mass is None)
+        ):
+            raise ValueError(
+                f"event {self.name!r}: a spawned body needs spawn.mass or jump.drop_mass"
+            )
+        return self

@@ -1,0 +1,154 @@
+"""Case-file sections of a point-mass vehicle: mass, aerodynamics, propulsion, heating.
+
+A vehicle is data, not code: aerodynamic coefficients come from a shipped data set
+(``hermes``), a CSV table with named axes, or constants; propulsion from constants or a
+CSV thrust curve. Data-file paths are relative to the case file (validation context
+``case_dir``, set by :func:`spaceflight.io.casefile.read_case`).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Literal
+
+from pydantic import Field, ValidationInfo, field_validator, model_validator
+
+from spaceflight.mission.quantity import Area, CaseModel, Force, Length, Mass, Time
+
+DataFile = Annotated[str, Field(min_length=1)]
+
+
+def resolve_data_file(path: str, info: ValidationInfo) -> str:
+    """``path`` made absolute against the case file's folder (``info.context``).
+
+    Without a context (a case validated from a dictionary) a relative path is taken
+    from the current folder. The file's existence and contents are checked when the
+    vehicle is built, where the error can name the file and the column.
+    """
+    context = info.context or {}
+    base = context.get("case_dir")
+    p = Path(path).expanduser()
+    if not p.is_absolute() and base:
+        p = Path(base) / p
+    return str(p)
+
+
+class HeatingSpec(CaseModel):
+    """Convective heat-flux law.
+
+    ``power``: :math:`q = C\\rho^n V^m` (the re-entry study's law; C in SI for q in
+    W/m^2); ``sutton-graves``: :math:`q = k\\sqrt{\\rho/R_n}V^3`.
+    """
+
+    law: Literal["power", "sutton-graves"] = "power"
+    coefficient: float = 1.64e-4
+    density_exponent: float = 0.5
+    velocity_exponent: float = 3.0
+    nose_radius: Length | None = None
+
+
+class AeroTableSpec(CaseModel):
+    """Aerodynamic coefficients from a long-format CSV table.
+
+    ``file``: CSV path (relative to the case file), one row per grid point, headers with
+    unit suffixes (``mach,angle_of_attack_deg,CL,CD``). ``axes``: any of ``mach`` and
+    ``angle_of_attack``. ``coefficients``: ``CL`` and ``CD``, or body axes ``CA`` (and
+    ``CN``); a missing lift or normal coefficient means zero.
+    """
+
+    file: DataFile
+    axes: list[Literal["mach", "angle_of_attack"]] = ["mach", "angle_of_attack"]
+    coefficients: list[Literal["CL", "CD", "CA", "CN"]] = ["CL", "CD"]
+
+    _file = field_validator("file")(resolve_data_file)
+
+
+class AeroConstantSpec(CaseModel):
+    """Constant aerodynamic coefficients (lift/drag or axial/normal)."""
+
+    CL: float | None = None
+    CD: float | None = None
+    CA: float | None = None
+    CN: float | None = None
+
+    def values(self) -> dict[str, float]:
+        """The given coefficients by name."""
+        return {k: v for k, v in self.model_dump().items() if v is not None}
+
+
+class PropulsionSpec(CaseModel):
+    """A rocket engine or motor: constants, or a CSV thrust curve.
+
+    Constants: ``thrust_vacuum`` or ``thrust_sea_level`` (with ``nozzle_exit_area``:
+    :math:`T_{vac} = T_{SL} + p_{SL}A_e`), ``specific_impulse_vacuum`` and an optional
+    ``burn_time``. Table: ``table`` (CSV path, relative to the case file) against
+    ``table_variable`` (``time`` since ignition, ``altitude`` or ``ambient_pressure``),
+    with columns ``thrust_vacuum`` or ``thrust_sea_level`` and
+    ``specific_impulse_vacuum`` (or the constant ``specific_impulse_vacuum`` key).
+    ``throttle`` scales the mass flow (0-1).
+    """
+
+    thrust_vacuum: Annotated[Force, Field(gt=0.0)] | None = None
+    thrust_sea_level: Annotated[Force, Field(gt=0.0)] | None = None
+    specific_impulse_vacuum: Annotated[Time, Field(gt=0.0)] | None = None
+    nozzle_exit_area: Annotated[Area, Field(ge=0.0)] = 0.0
+    burn_time: Annotated[Time, Field(gt=0.0)] | None = None
+    throttle: Annotated[float, Field(ge=0.0, le=1.0)] = 1.0
+    table: DataFile | None = None
+    table_variable: Literal["time", "altitude", "ambient_pressure"] = "time"
+    thrust_column: Literal["thrust_vacuum", "thrust_sea_level"] = "thrust_vacuum"
+
+    @field_validator("table")
+    @classmethod
+    def _table(cls, path: str | None, info: ValidationInfo) -> str | None:
+        return None if path is None else resolve_data_file(path, info)
+
+    @model_validator(mode="after")
+    def _consistent(self) -> PropulsionSpec:
+        if self.table is None:
+            given = [k for k in ("thrust_vacuum", "thrust_sea_level") if getattr(self, k)]
+            if len(given) != 1:
+                raise ValueError(
+                    "give exactly one of thrust_vacuum and thrust_sea_level (or a table), got "
+                    f"{given or 'neither'}"
+                )
+            if self.specific_impulse_vacuum is None:
+                raise ValueError("specific_impulse_vacuum is required for a constant engine")
+        elif self.thrust_vacuum is not None or self.thrust_sea_level is not None:
+            raise ValueError("give either a thrust table or constant thrust, not both")
+        return self
+
+
+class VehicleSpec(CaseModel):
+    """Vehicle: mass, propellant, reference area, aerodynamics, propulsion, heating.
+
+    ``aerodynamics``: ``"hermes"`` (the shipped Hermes stand-in data set), ``"table"``
+    (``aero_table``) or ``"constant"`` (``aero_coefficients``). ``propellant_mass`` is
+    the propellant on board at the start of the phase (a ``burnout`` event ends the burn
+    when it is used up, or at the engine's burn time).
+    """
+
+    aerodynamics: Literal["hermes", "table", "constant"] = "hermes"
+    aero_table: AeroTableSpec | None = None
+    aero_coefficients: AeroConstantSpec | None = None
+    mass: Annotated[Mass, Field(gt=0.0)] = 16000.0
+    propellant_mass: Annotated[Mass, Field(ge=0.0)] = 0.0
+    reference_area: Annotated[Area, Field(gt=0.0)] = 73.0
+    reference_length: Annotated[Length, Field(gt=0.0)] = 10.0
+    aero_interpolation: Literal["linear", "smooth"] = "linear"
+    aero_out_of_range: Literal["clamp", "error"] = "clamp"
+    heating: HeatingSpec = HeatingSpec()
+    propulsion: PropulsionSpec | None = None
+
+    @model_validator(mode="after")
+    def _aero_source(self) -> VehicleSpec:
+        if self.aerodynamics == "table" and self.aero_table is None:
+            raise ValueError("aerodynamics = 'table' needs an [aero_table] section")
+        if self.aerodynamics == "constant" and self.aero_coefficients is None:
+            raise ValueError("aerodynamics = 'constant' needs an [aero_coefficients] section")
+        if self.propellant_mass >= self.mass:
+            raise ValueError(
+                f"propellant_mass ({self.propellant_mass:g} kg) must be below the mass "
+                f"({self.mass:g} kg)"
+            )
+        return self
