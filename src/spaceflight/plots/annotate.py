@@ -23,10 +23,12 @@ from spaceflight.plots.style import EVENT_COLOR
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.text import Annotation
+    from matplotlib.transforms import Bbox
 
 __all__ = [
     "EVENT_FONT_SIZE",
     "add_events",
+    "annotate_clear",
     "annotate_peak",
     "event_groups",
     "format_latitude",
@@ -180,6 +182,68 @@ def annotate_peak(
         va="top",
         fontsize=fontsize,
     )
+
+
+def _clear_offsets(step_pt: float = 9.0, rings: int = 5) -> list[tuple[float, float, str, str]]:
+    """Label offsets to try, nearest first: the four corners, then further up and down."""
+    offsets = []
+    for ring in range(rings):
+        lift = 3.0 + step_pt * ring
+        for dx, ha in ((3.0, "left"), (-3.0, "right")):
+            offsets.append((dx, lift, ha, "bottom"))
+            offsets.append((dx, -lift, ha, "top"))
+    return offsets
+
+
+def annotate_clear(
+    axes: Axes, text: str, xy: tuple[float, float], taken: list[Bbox], **style: Any
+) -> Annotation:
+    """Label a point where the label touches no label in ``taken`` and stays in the axes.
+
+    Offsets are tried nearest first (the four corners of the point, then rows further
+    up and down); the first one clear of the labels already placed wins and its extent
+    is appended to ``taken``. Call it after the axes limits and aspect are final.
+
+    Parameters
+    ----------
+    axes : matplotlib.axes.Axes
+        The axes.
+    text : str
+        The label.
+    xy : tuple of float
+        The point, in data coordinates.
+    taken : list of matplotlib.transforms.Bbox
+        Extents of the labels placed so far, [px]; updated.
+    **style
+        Text properties (``fontsize``, ``color``...).
+
+    Returns
+    -------
+    matplotlib.text.Annotation
+        The label (at the nearest offset when none is clear).
+    """
+    renderer = axes.figure.canvas.get_renderer()
+    inside = axes.get_window_extent(renderer)
+    for dx, dy, ha, va in _clear_offsets():
+        label = axes.annotate(
+            text, xy, xytext=(dx, dy), textcoords="offset points", ha=ha, va=va, **style
+        )
+        box = label.get_window_extent(renderer)
+        fits = (
+            box.x0 >= inside.x0
+            and box.x1 <= inside.x1
+            and box.y0 >= inside.y0
+            and box.y1 <= inside.y1
+        )
+        if fits and not any(box.overlaps(other) for other in taken):
+            taken.append(box)
+            return label
+        label.remove()
+    label = axes.annotate(
+        text, xy, xytext=(3.0, 3.0), textcoords="offset points", ha="left", va="bottom", **style
+    )
+    taken.append(label.get_window_extent(renderer))
+    return label
 
 
 def format_latitude(latitude_deg: float, decimals: int = 1) -> str:

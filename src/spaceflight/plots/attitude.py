@@ -7,6 +7,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from spaceflight.plots.attitude_history import (
+    plot_angle_history,
+    plot_body_rates,
+    plot_pid_response,
+)
 from spaceflight.plots.style import (
     SECOND_COLOR,
     TRAJECTORY_COLOR,
@@ -21,56 +26,14 @@ if TYPE_CHECKING:
 __all__ = ["plot_attitude"]
 
 
-def _time_axis(t: np.ndarray) -> tuple[np.ndarray, str]:
-    if t[-1] > 20_000:
-        return t / 3600.0, "time [h]"
-    return t, "time [s]"
-
-
 def _history(result: Result, plots: Path) -> list[Path]:
-    tr = result.trajectory
-    t, xlabel = _time_axis(tr["time_s"].to_numpy())
-    paths = []
     with figure_style():
-        if "control_x_Nm" in tr:  # PID run
-            fig, (ax1, ax2) = new_figure(2, 1, figsize=(6.4, 5.6), sharex=True)
-            for k, c in zip(range(1, 4), (TRAJECTORY_COLOR, SECOND_COLOR, "0.3"), strict=True):
-                ax1.plot(t, tr[f"theta{k}_deg"], color=c, label=f"theta{k} (2-1-3)")
-            for axis, c in zip("xyz", (TRAJECTORY_COLOR, SECOND_COLOR, "0.3"), strict=True):
-                ax2.plot(t, tr[f"control_{axis}_Nm"], color=c, label=f"torque {axis}")
-            ax1.set_ylabel("Euler angle [deg]")
-            ax2.set_ylabel("control torque [N m]")
-            ax2.set_xlabel(xlabel)
-            ax1.legend()
-            ax2.legend()
-            ax1.set_title(f"{result.case_name}: PID on 2-1-3 Euler angles")
-            paths.append(save_figure(fig, plots / "pid_response.png"))
-            return paths
-        fig, axes = new_figure(3, 1, figsize=(6.4, 6.4), sharex=True)
-        axes[0].plot(t, tr["nutation_angle_deg"], color=TRAJECTORY_COLOR)
-        axes[0].set_ylabel("nutation [deg]")
-        if "precession_angle_deg" in tr:
-            axes[1].plot(t, tr["precession_angle_deg"], color=SECOND_COLOR)
-            axes[1].set_ylabel("precession [deg]")
-            axes[2].plot(t, tr["spin_angle_deg"], color="0.3")
-            axes[2].set_ylabel("spin [deg]")
-        else:
-            axes[1].plot(t, tr["omega_z_radps"], color=SECOND_COLOR)
-            axes[1].set_ylabel("omega_z [rad/s]")
-            if "damper_displacement_m" in tr:
-                axes[2].plot(t, tr["damper_displacement_m"], color="0.3")
-                axes[2].set_ylabel("damper xi [m]")
-        axes[2].set_xlabel(xlabel)
-        axes[0].set_title(f"{result.case_name}: 3-1-3 angles of body vs rlp frame")
-        paths.append(save_figure(fig, plots / "attitude_angles.png"))
-        fig, ax = new_figure()
-        for axis, c in zip("xyz", (TRAJECTORY_COLOR, SECOND_COLOR, "0.3"), strict=True):
-            ax.plot(t, tr[f"omega_{axis}_radps"], color=c, label=f"omega_{axis}")
-        ax.set_xlabel(xlabel)
-        ax.set_ylabel("body rate [rad/s]")
-        ax.legend()
-        paths.append(save_figure(fig, plots / "body_rates.png"))
-    return paths
+        if "control_x_Nm" in result.trajectory:  # PID run
+            return [plot_pid_response(result, plots / "pid_response.png")]
+        return [
+            plot_angle_history(result, plots / "attitude_angles.png"),
+            plot_body_rates(result, plots / "body_rates.png"),
+        ]
 
 
 def _spin_sweep(result: Result, plots: Path) -> list[Path]:
@@ -95,8 +58,8 @@ def _spin_sweep(result: Result, plots: Path) -> list[Path]:
             label="not reached within the run",
         )
         ax.set_xscale("symlog", linthresh=1e-3)
-        ax.set_xlabel("spin rate [rpm]")
-        ax.set_ylabel("time to 0.01 deg [s]")
+        ax.set_xlabel("Spin rate [rpm]")
+        ax.set_ylabel("Time to 0.01° [s]")
         ax.set_title("Time for the spin axis to leave the ecliptic normal (Fig. 7)")
         ax.legend()
         return [save_figure(fig, plots / "spin_rate_sweep.png")]
@@ -108,15 +71,15 @@ def _pid_sweep(result: Result, plots: Path) -> list[Path]:
     paths = []
     with figure_style():
         for column, name, label in (
-            ("time_to_tenth_amplitude_s", "pid_time_to_tenth.png", "time to 1/10 amplitude [s]"),
-            ("control_effort_to_tenth_Nms", "pid_control_effort.png", "control effort [N m s]"),
+            ("time_to_tenth_amplitude_s", "pid_time_to_tenth.png", "Time to 1/10 amplitude [s]"),
+            ("control_effort_to_tenth_Nms", "pid_control_effort.png", "Control effort [N m s]"),
         ):
             fig, ax = new_figure()
             table = grid.pivot(index="ki", columns="kd", values=column).astype(float)
             mesh = ax.pcolormesh(table.columns, table.index, table.to_numpy(), shading="nearest")
             fig.colorbar(mesh, ax=ax, label=label)
-            ax.set_xlabel("kd [N m s/rad]")
-            ax.set_ylabel("ki [N m/(rad s)]")
+            ax.set_xlabel(r"$k_d$ [N m s/rad]")
+            ax.set_ylabel(r"$k_i$ [N m/(rad s)]")
             ax.set_title(f"{label} (blank: unstable or not settled)")
             paths.append(save_figure(fig, plots / name))
         fig, ax = new_figure()
@@ -132,10 +95,10 @@ def _pid_sweep(result: Result, plots: Path) -> list[Path]:
             boundary["routh_largest_stable_ki"],
             "-",
             color=SECOND_COLOR,
-            label="Routh: kp kd / I3",
+            label=r"Routh: $k_p k_d / I_3$",
         )
-        ax.set_xlabel("kd [N m s/rad]")
-        ax.set_ylabel("largest stable ki [N m/(rad s)]")
+        ax.set_xlabel(r"$k_d$ [N m s/rad]")
+        ax.set_ylabel(r"Largest stable $k_i$ [N m/(rad s)]")
         ax.set_title("PID stability boundary (Fig. 9)")
         ax.legend()
         paths.append(save_figure(fig, plots / "pid_stability_boundary.png"))
@@ -149,8 +112,8 @@ def _damper_sweep(result: Result, plots: Path) -> list[Path]:
         ax.plot(
             table["damper_angle_deg"], table["final_nutation_deg"], "o-", color=TRAJECTORY_COLOR
         )
-        ax.set_xlabel("damper axis angle from body 2-axis [deg]")
-        ax.set_ylabel("final nutation [deg]")
+        ax.set_xlabel("Damper axis angle from body 2-axis [deg]")
+        ax.set_ylabel("Final nutation [deg]")
         ax.set_title("Final nutation against damper orientation (Fig. 13)")
         return [save_figure(fig, plots / "damper_orientation.png")]
 

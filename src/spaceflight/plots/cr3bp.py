@@ -69,6 +69,8 @@ def plot_cr3bp(result: Result, out_dir: Path) -> list[Path]:
 
 
 def _draw(result: Result, curves: list, path: Path) -> Path:  # type: ignore[type-arg]
+    from matplotlib.ticker import MaxNLocator
+
     traj = result.trajectory
     point = result.summary.get("libration_point", "L")
     with figure_style():
@@ -89,6 +91,11 @@ def _draw(result: Result, curves: list, path: Path) -> Path:  # type: ignore[typ
             ax.set_aspect("equal", adjustable="datalim")
         for data, label, color, style in curves:
             ax3d.plot(data[0], data[1], data[2], style, color=color, label=label, linewidth=1.0)
+        # shrink the box inside its cell so the tick and axis labels (the z label on the
+        # right especially) stay inside the figure; three ticks per axis stay legible
+        ax3d.set_box_aspect(None, zoom=0.8)
+        for axis in (ax3d.xaxis, ax3d.yaxis, ax3d.zaxis):
+            axis.set_major_locator(MaxNLocator(3))
         ax3d.set_xlabel("x [1000 km]")
         ax3d.set_ylabel("y [1000 km]")
         ax3d.set_zlabel("z [1000 km]")

@@ -243,7 +243,6 @@ def plot_groundtrack(
             axes.plot(
                 wrapped[last], latitude[last], "s", color="#c0392b", ms=6, zorder=4, label="End"
             )
-        _mark_events(axes, trajectory, events)
         if zoom and finite.size:
             _frame_track(axes, wrapped[finite], latitude[finite])
         else:
@@ -252,6 +251,8 @@ def plot_groundtrack(
             axes.set_xticks(np.arange(-180.0, 181.0, 60.0))
             axes.set_yticks(np.arange(-90.0, 91.0, 30.0))
         axes.set_aspect("equal")
+        axes.apply_aspect()  # final axes box: the event labels are placed in pixels
+        _mark_events(axes, trajectory, events)
         axes.set_xlabel("Longitude [deg]")
         axes.set_ylabel("Latitude [deg]")
         axes.set_title(title)
@@ -264,28 +265,21 @@ def _mark_events(axes: Axes, trajectory: pd.DataFrame, events: Sequence[Mapping[
     """Put a small labelled marker on the track at each event time."""
     if "time_s" not in trajectory.columns or not len(trajectory):
         return
-    from spaceflight.plots.annotate import event_groups
+    from spaceflight.plots.annotate import annotate_clear, event_groups
 
     time_s = trajectory["time_s"].to_numpy(dtype=float)
     longitude = trajectory["longitude_deg"].to_numpy(dtype=float)
     latitude = trajectory["latitude_deg"].to_numpy(dtype=float)
-    # events close in time share a point on the map: one marker, one label
+    # events close in time share a point on the map: one marker, one label; labels of
+    # different points are moved until they touch no other label
+    taken: list[Any] = []
     for event_time, name in event_groups(events, 0.01 * float(time_s[-1] - time_s[0])):
         if not time_s[0] <= event_time <= time_s[-1]:
             continue
         index = int(np.clip(np.searchsorted(time_s, event_time), 0, time_s.size - 1))
         lon = float(wrap_longitude_deg(longitude[index]))
         axes.plot(lon, latitude[index], "^", color="0.2", ms=5, zorder=4)
-        east_half = lon > 90.0  # label to the left near the right edge
-        axes.annotate(
-            name,
-            (lon, latitude[index]),
-            fontsize=7,
-            xytext=(-3 if east_half else 3, 3),
-            textcoords="offset points",
-            ha="right" if east_half else "left",
-            color="0.2",
-        )
+        annotate_clear(axes, name, (lon, latitude[index]), taken, fontsize=7, color="0.2")
 
 
 def _frame_track(axes: Axes, longitude: FloatArray, latitude: FloatArray) -> None:

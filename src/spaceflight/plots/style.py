@@ -180,7 +180,7 @@ def save_figure(figure: Figure, path: Path, release: bool = True) -> Path:
     return path
 
 
-def add_footnote(figure: Figure, text: str) -> None:
+def add_footnote(figure: Figure, text: str, width: int = 125) -> None:
     """Write a small grey note at the bottom-left corner of a figure.
 
     Parameters
@@ -189,13 +189,21 @@ def add_footnote(figure: Figure, text: str) -> None:
         The figure.
     text : str
         The note (data credits, "run stopped at ..." messages).
+    width : int
+        Longest line, [characters]; a longer note is wrapped onto more lines (at 6.5 pt,
+        125 characters take about 6 in).
     """
+    import textwrap
+
+    text = textwrap.fill(" ".join(text.split()), width=width)
+    lines = text.count("\n") + 1
+    strip_in = 0.03 + 0.11 * lines  # height of the note's strip
     engine = figure.get_layout_engine()
     if engine is not None and hasattr(engine, "set") and "rect" in engine.get():
         # Keep the constrained layout clear of the note's strip at the bottom.
-        engine.set(rect=(0.0, 0.035, 1.0, 0.965))
+        fraction = strip_in / figure.get_figheight()
+        engine.set(rect=(0.0, fraction, 1.0, 1.0 - fraction))
     elif engine is None:
         # Fixed margins: lift the axes by the height of the note's strip.
-        strip = 0.14 / figure.get_figheight()  # 0.14 in
-        figure.subplots_adjust(bottom=figure.subplotpars.bottom + strip)
+        figure.subplots_adjust(bottom=figure.subplotpars.bottom + strip_in / figure.get_figheight())
     figure.text(0.005, 0.005, text, fontsize=6.5, color="0.4", ha="left", va="bottom")
