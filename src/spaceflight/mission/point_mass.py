@@ -321,6 +321,21 @@ class PointMassCase(CaseModel):
                             f"phases[{i}].events[{j}].{key}: no phase named {target!r}; "
                             f"phases are {', '.join(names)}"
                         )
+                mass = self.vehicle_of(phase).mass
+                if (
+                    ev.jump is not None
+                    and ev.jump.drop_mass is not None
+                    and ev.jump.drop_mass >= mass
+                ):
+                    raise ValueError(
+                        f"phases[{i}].events[{j}].jump.drop_mass: dropping "
+                        f"{ev.jump.drop_mass:g} kg from phase {phase.name!r}, whose vehicle has "
+                        f"{mass:g} kg, leaves no mass (must leave > 0 kg)"
+                    )
+            event_names = [e.name for e in phase.events]
+            repeated = sorted({n for n in event_names if event_names.count(n) > 1})
+            if repeated:
+                raise ValueError(f"phases[{i}].events: event names repeated: {repeated}")
         return self
 
     def phase_specs(self) -> list[PhaseSpec]:

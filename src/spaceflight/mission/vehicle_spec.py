@@ -14,6 +14,8 @@ from typing import Annotated, Literal
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from spaceflight.mission.quantity import Area, CaseModel, Force, Length, Mass, Time
+from spaceflight.vehicle.coefficients import aero_from_csv
+from spaceflight.vehicle.thrust_curve import thrust_curve_from_csv
 
 DataFile = Annotated[str, Field(min_length=1)]
 
@@ -61,6 +63,12 @@ class AeroTableSpec(CaseModel):
     coefficients: list[Literal["CL", "CD", "CA", "CN"]] = ["CL", "CD"]
 
     _file = field_validator("file")(resolve_data_file)
+
+    @model_validator(mode="after")
+    def _readable(self) -> AeroTableSpec:
+        # read once here so that a bad file is a case error at this key, not a run failure
+        aero_from_csv(self.file, coefficients=self.coefficients, axes=self.axes)
+        return self
 
 
 class AeroConstantSpec(CaseModel):
@@ -116,6 +124,15 @@ class PropulsionSpec(CaseModel):
                 raise ValueError("specific_impulse_vacuum is required for a constant engine")
         elif self.thrust_vacuum is not None or self.thrust_sea_level is not None:
             raise ValueError("give either a thrust table or constant thrust, not both")
+        else:  # read once here: a bad file is a case error at this key
+            thrust_curve_from_csv(
+                self.table,
+                variable=self.table_variable,
+                thrust_column=self.thrust_column,
+                isp_column=None if self.specific_impulse_vacuum else "specific_impulse_vacuum",
+                vacuum_specific_impulse=self.specific_impulse_vacuum,
+                nozzle_exit_area=self.nozzle_exit_area,
+            )
         return self
 
 

@@ -206,8 +206,11 @@ def _atmosphere_warnings(system: PointMassSystem, trajectory: pd.DataFrame) -> l
     return out
 
 
-def _target_met(case: PointMassCase, run: Integration, final: pd.Series) -> bool:
-    """True when the run ended at the target altitude with the target Mach (0.005)."""
+def _target_met(case: PointMassCase, run: Integration, final: pd.Series) -> bool | None:
+    """True when the run ended at the target altitude with the target Mach (0.005);
+    None when the case declares no target altitude."""
+    if case.events.target_altitude is None:
+        return None
     if not run.events or run.events[-1].name != "target_reached":
         return False
     target_mach = case.events.target_mach
