@@ -72,6 +72,10 @@ def _check_length(values: list[float] | None, key: str, size: int, what: str) ->
         raise FieldError(key, f"expected {size} {what}, got {len(values)}")
 
 
+def _needed(mode: str, what: str) -> str:
+    return f"required by mode = '{mode}', which needs {what}"
+
+
 def _whole_multiple(total: float, part: float) -> bool:
     count = round(total / part)
     return count >= 1 and math.isclose(count * part, total, rel_tol=1e-9)
@@ -147,14 +151,20 @@ class InitialSection(CaseModel):
                     "quaternion",
                     "give the initial attitude as euler_313 or as quaternion, not both",
                 )
-            if data.get("omega_BI_B") is not None and (
-                "spin_rate" in data or "spin_reference" in data
-            ):
-                raise FieldError(
-                    "omega_BI_B",
-                    "give the rate as spin_rate (with spin_reference) or as omega_BI_B, "
-                    "not both",
+            omega = data.get("omega_BI_B")
+            if omega is not None and ("spin_rate" in data or "spin_reference" in data):
+                consistent = (
+                    data.get("spin_reference", "body") == "body"
+                    and isinstance(omega, (list, tuple))
+                    and len(omega) == 3
+                    and omega[2] == data.get("spin_rate", 0.0)
                 )
+                if not consistent:
+                    raise FieldError(
+                        "omega_BI_B",
+                        "give the rate as spin_rate (with spin_reference) or as omega_BI_B, "
+                        "not both (unless spin_rate equals omega_BI_B[2] about the body axis)",
+                    )
         return data
 
     @model_validator(mode="after")
@@ -304,11 +314,11 @@ class AttitudeCase(CaseModel):
         if self.mode in needs:
             sec, key = needs[self.mode]
             if self.sweep is None or getattr(self.sweep, key) is None:
-                raise FieldError(f"{sec}.{key}", f"required by mode = '{self.mode}'")
+                raise FieldError(f"{sec}.{key}", _needed(self.mode, f"[{sec}] {key}"))
         if self.mode == "pid-sweep" and self.control is None:
-            raise FieldError("control", "required by mode = 'pid-sweep'")
+            raise FieldError("control", _needed("pid-sweep", "[control]"))
         if self.mode == "pid-sweep" and self.sweep.ki_values is None:  # type: ignore[union-attr]
-            raise FieldError("sweep.ki_values", "required by mode = 'pid-sweep'")
+            raise FieldError("sweep.ki_values", _needed("pid-sweep", "[sweep] ki_values"))
         if self.mode == "damper-orientation" and self.damper is None:
-            raise FieldError("damper", "required by mode = 'damper-orientation'")
+            raise FieldError("damper", _needed("damper-orientation", "[damper]"))
         return self
