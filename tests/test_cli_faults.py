@@ -195,3 +195,16 @@ def test_a_mistyped_key_names_the_closest_allowed_key() -> None:
     assert "simulation.duraton: unknown key 'duraton' (did you mean 'duration'?)" in str(
         info.value
     )
+
+
+def test_dispersion_writes_a_summary_listing_its_files(tmp_path: Path) -> None:
+    out = tmp_path / "mc"
+    (out / "plots").mkdir(parents=True)
+    (out / "plots" / "old_run_figure.png").write_bytes(b"old")
+    assert main(["dispersion", POINT_MASS, "--runs", "3", "--no-plots", "--out", str(out)]) == 0
+    from spaceflight.io.results import read_summary
+
+    summary = read_summary(out)
+    assert summary["files"] == ["runs.csv", "statistics.csv"] and summary["runs"] == 3
+    assert sorted(p.name for p in out.iterdir()) == ["runs.csv", "statistics.csv",
+                                                      "summary.json"]
