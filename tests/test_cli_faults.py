@@ -208,3 +208,20 @@ def test_dispersion_writes_a_summary_listing_its_files(tmp_path: Path) -> None:
     assert summary["files"] == ["runs.csv", "statistics.csv"] and summary["runs"] == 3
     assert sorted(p.name for p in out.iterdir()) == ["runs.csv", "statistics.csv",
                                                       "summary.json"]
+
+
+def test_warnings_are_one_line_without_source_location(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import warnings
+
+    from spaceflight.cli import commands
+
+    def noisy() -> int:
+        warnings.warn("invalid value encountered in divide", RuntimeWarning, stacklevel=1)
+        return 0
+
+    monkeypatch.setattr(commands, "cmd_cases", noisy)
+    assert main(["cases"]) == 0
+    err = capsys.readouterr().err
+    assert err == "warning: invalid value encountered in divide\n"

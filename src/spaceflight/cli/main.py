@@ -26,6 +26,7 @@ import contextlib
 import signal
 import sys
 import threading
+import warnings
 from collections.abc import Iterator, Sequence
 from typing import Any
 
@@ -150,6 +151,18 @@ def _error(message: str) -> None:
     print(f"error: {message}", file=sys.stderr)
 
 
+def _show_warning(
+    message: Warning | str,
+    category: type[Warning],
+    filename: str,
+    lineno: int,
+    file: Any = None,
+    line: str | None = None,
+) -> None:
+    """One ``warning: ...`` line, without the source file and line (``--debug`` has them)."""
+    print(f"warning: {message}", file=sys.stderr)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``spaceflight`` command line.
 
@@ -168,7 +181,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command is None:
         parser.print_help(sys.stderr)
         return EXIT_USAGE
-    with _interrupt_flag() as interrupted:
+    with _interrupt_flag() as interrupted, warnings.catch_warnings():
+        if not args.debug:
+            warnings.showwarning = _show_warning
         try:
             return _dispatch(args)
         except BaseException as problem:  # noqa: BLE001 - every error becomes a message
