@@ -131,3 +131,24 @@ def test_dispersion_figures_are_clean_and_draw_the_case_limits(
     # the peaks figure (saved last): heat flux and dynamic pressure limits, in kW/m^2, kPa
     assert 440.0 in vertical_lines[1]
     assert 14.4 in vertical_lines[2]
+
+
+def test_pid_response_figure_has_a_clean_layout(
+    tmp_path: Path, checked_figures: dict[str, list[str]]
+) -> None:
+    """No shipped case is a single PID run; a made-up decay stands in (plotting data)."""
+    import pandas as pd
+
+    from spaceflight.simulate.result import Result
+
+    time_s = np.linspace(0.0, 1500.0, 301)
+    decay = np.exp(-time_s / 300.0)
+    columns: dict[str, Any] = {"time_s": time_s, "nutation_angle_deg": decay}
+    for k, axis in enumerate("xyz", start=1):
+        columns[f"theta{k}_deg"] = k * decay * np.cos(time_s / 40.0)
+        columns[f"control_{axis}_Nm"] = -0.1 * k * decay
+        columns[f"omega_{axis}_radps"] = 1e-4 * decay
+    result = Result("pid-made-up", "attitude", pd.DataFrame(columns), {"events": []})
+    written = plot_result(result, tmp_path)
+    assert [p.name for p in written] == ["pid_response.png"]
+    assert checked_figures == {"pid_response.png": []}

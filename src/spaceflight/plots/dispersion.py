@@ -103,6 +103,9 @@ def plot_dispersion(
             if limit is not None:
                 above = int(np.sum(shown > limit * scale))
                 ax.axvline(limit * scale, color=LIMIT_COLOR, lw=1.6, label="constraint limit")
+                low, high = ax.get_xlim()  # keep the limit off the frame
+                pad = 0.08 * (max(high, limit * scale) - min(low, limit * scale))
+                ax.set_xlim(min(low, limit * scale - pad), max(high, limit * scale + pad))
                 ax.set_title(
                     f"limit {limit * scale:.4g} {unit}: {above} of {len(shown)} runs above",
                     fontsize=9.0,
