@@ -9,6 +9,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from spaceflight._numerics import bracketed_root
+from spaceflight.dynamics import point_mass_cartesian, point_mass_spherical
 from spaceflight.dynamics.point_mass_model import PointMassModel
 from spaceflight.frames import anomaly
 from spaceflight.frames.earth import inertial_to_earth_fixed
@@ -39,18 +40,19 @@ class InitialState:
     deorbit_delta_v: float = 0.0
 
     def state_vector(self, formulation: str) -> np.ndarray:
-        """State vector in the layout of ``formulation`` ("spherical" or "cartesian")."""
+        """State vector in the layout of ``formulation`` ("spherical" or "cartesian"),
+        packed by component name."""
         if formulation == "spherical":
-            return np.array(
-                [
-                    self.radius,
-                    self.longitude,
-                    self.latitude,
-                    self.speed,
-                    self.flight_path_angle,
-                    self.heading,
-                    self.mass,
-                ]
+            return point_mass_spherical.LAYOUT.pack(
+                {
+                    "radius": self.radius,
+                    "longitude": self.longitude,
+                    "latitude": self.latitude,
+                    "speed": self.speed,
+                    "flight_path_angle": self.flight_path_angle,
+                    "heading": self.heading,
+                    "mass": self.mass,
+                }
             )
         r_E, v_E = spherical_to_earth_fixed(
             self.radius,
@@ -60,7 +62,9 @@ class InitialState:
             self.flight_path_angle,
             self.heading,
         )
-        return np.concatenate((r_E, v_E, [self.mass]))
+        names = ("x_E", "y_E", "z_E", "vx_E", "vy_E", "vz_E")
+        values = dict(zip(names, np.concatenate((r_E, v_E)), strict=True))
+        return point_mass_cartesian.LAYOUT.pack(values | {"mass": self.mass})
 
     def summary(self) -> dict[str, float]:
         """The start state with units in the key names, for summary.json."""
