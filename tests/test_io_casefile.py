@@ -39,6 +39,7 @@ from spaceflight.mission.quantity import (
     Time,
     Torque,
     Unit,
+    UnitsOf,
 )
 from spaceflight.runners import registry
 
@@ -434,3 +435,37 @@ def test_written_case_still_finds_its_data_files(tmp_path: Path) -> None:
     assert moved["table"] == (source / "data" / "aero.csv").resolve().as_posix()
     assert moved["name"] == "x.y"  # not a file: unchanged
     assert raw["vehicle"]["table"] == "data/aero.csv"  # the original is untouched
+
+
+class Bounded(CaseModel):
+    free: list[str] = []
+    lower: Annotated[list[float], UnitsOf("free", lambda n: _ALIASES.get(n, n))] | None = None
+
+
+class BoundedCase(CaseModel):
+    kind: Literal["toy"] = "toy"
+    name: str
+    guidance: Guidance
+    targeting: Bounded | None = None
+
+
+_ALIASES = {"bank_end": "guidance.bank.end_value"}
+
+
+def test_bounds_take_the_units_of_the_keys_they_bound() -> None:
+    raw = {
+        "name": "b",
+        "guidance": {"bank": {"type": "linear", "start_value": "1 deg", "end_value": "2 deg"},
+                     "entry_altitude": "120 km"},
+        "targeting": {"free": ["bank_end", "guidance.entry_altitude"],
+                      "lower": ["60 deg", "100 km"]},
+    }
+    case = validate_case(BoundedCase, raw, "b.toml")
+    assert case.targeting.lower == pytest.approx([math.radians(60.0), 100e3], rel=1e-15)
+    raw["targeting"]["lower"] = [1.0, "100 kg"]
+    with pytest.raises(CaseError) as info:
+        validate_case(BoundedCase, raw, "b.toml")
+    paths = [issue.key_path for issue in info.value.issues]
+    assert paths == ["targeting.lower[0]", "targeting.lower[1]"]
+    assert "missing unit" in info.value.issues[0].expected
+    assert "m" in info.value.issues[1].expected

@@ -88,46 +88,15 @@ def cmd_run(args: argparse.Namespace) -> int:
     return _report_failure(result)
 
 
-def _si_unit(model: Any, key_path: str) -> str | None:
-    """The SI unit of the case key at ``key_path`` (``"guidance.bank.end_value"``,
-    ``"...angle_of_attack[2]"``), read from the schema's annotation; None if unknown."""
-    node, unit = model, None
-    for part in key_path.split("."):
-        name = part.split("[")[0]
-        fields = getattr(type(node), "model_fields", {})
-        if name not in fields:
-            return None
-        unit = _unit_in(list(fields[name].metadata), fields[name].annotation)
-        node = getattr(node, name)
-    return unit
-
-
-def _unit_in(metadata: list[Any], annotation: Any) -> str:
-    """The ``Unit`` of a field: in its metadata or inside its (optional) annotation."""
-    import typing
-
-    from spaceflight.mission.quantity import Unit
-
-    for item in metadata:
-        if isinstance(item, Unit):
-            return item.si
-    for item in getattr(annotation, "__metadata__", ()):
-        if isinstance(item, Unit):
-            return item.si
-    for arg in typing.get_args(annotation):
-        found = _unit_in([], arg)
-        if found:
-            return found
-    return ""
-
-
 def _parameter_rows(model: Any, parameters: dict[str, float]) -> list[tuple[str, str]]:
     """Targeted parameters with their units (angles in degrees), from the case schema."""
     import math
 
+    from spaceflight.io.key_units import si_unit_of_key
+
     rows = []
     for name, value in parameters.items():
-        unit = _si_unit(model, name)
+        unit = si_unit_of_key(type(model), name)
         if unit is None:  # a parameter name rather than a key path
             unit = "" if name.endswith("scale") else "rad"
         if unit == "rad":

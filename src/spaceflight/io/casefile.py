@@ -28,6 +28,7 @@ from pydantic import BaseModel, ValidationError
 
 from spaceflight.io.case_convert import convert_case_data
 from spaceflight.io.errors import NO_VALUE, CaseError, CaseIssue, OutputError
+from spaceflight.io.key_units import convert_units_of
 from spaceflight.io.kinds import model_class_for
 from spaceflight.io.toml_writer import dumps
 from spaceflight.io.validation import issues_from_validation_error, related
@@ -265,8 +266,9 @@ def validate_case(
     for key in ("kind", "description"):
         if key not in model_class.model_fields:
             prepared.pop(key, None)
+    prepared, relative = convert_units_of(model_class, prepared)
     conversion = convert_case_data(model_class, prepared)
-    issues: list[CaseIssue] = list(conversion.issues)
+    issues: list[CaseIssue] = [*relative, *conversion.issues]
     try:
         context = {"case_dir": None if case_dir is None else str(case_dir)}
         model = model_class.model_validate(conversion.data, context=context)

@@ -14,6 +14,7 @@ so that the message gives its full key path (``initial.quaternion``).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Annotated, Any
 
@@ -39,6 +40,7 @@ __all__ = [
     "TimeList",
     "Torque",
     "Unit",
+    "UnitsOf",
 ]
 
 
@@ -53,6 +55,29 @@ class Unit:
     """
 
     si: str
+
+
+@dataclass(frozen=True)
+class UnitsOf:
+    """Marks a list of floats whose i-th value has the unit of the case key named by the
+    i-th entry of a sibling list (for example bounds of free parameters).
+
+    ``lower: Annotated[list[float], UnitsOf("free")]`` with ``free =
+    ["guidance.bank.end_value", "guidance.angle_of_attack.scale"]`` reads ``lower =
+    ["60 deg", 0.9]``: the first value is an angle (stored in rad), the second is
+    dimensionless (a bare number). The ``io`` layer converts them before validation.
+
+    Parameters
+    ----------
+    sibling : str
+        The field of the same section that holds the key paths.
+    resolve : callable, optional
+        Maps an entry of the sibling list to a dotted key path from the case's top
+        level (for short aliases); the identity when omitted.
+    """
+
+    sibling: str
+    resolve: Callable[[str], str] | None = None
 
 
 Length = Annotated[float, Unit("m")]
