@@ -6,6 +6,7 @@ gives quantities with units, converted by :mod:`spaceflight.io.casefile`.
 
 from __future__ import annotations
 
+import math
 import re
 from typing import Annotated, Literal
 
@@ -17,6 +18,7 @@ from spaceflight.mission.quantity import (
     AngleList,
     AngularRate,
     CaseModel,
+    FieldError,
     HeatFlux,
     Length,
     Pressure,
@@ -66,9 +68,9 @@ class OrbitInitial(CaseModel):
     """
 
     type: Literal["orbit"] = "orbit"
-    semi_major_axis: Length
+    semi_major_axis: Annotated[Length, Field(gt=0.0)]
     eccentricity: float = Field(ge=0.0, lt=1.0)
-    inclination: Angle
+    inclination: Annotated[Angle, Field(ge=0.0, le=math.pi)]
     raan: Angle
     argument_of_periapsis: Angle
     true_anomaly: Angle
@@ -84,9 +86,9 @@ class SphericalInitial(CaseModel):
     type: Literal["spherical"] = "spherical"
     altitude: Length
     longitude: Angle
-    latitude: Angle
-    speed: Speed
-    flight_path_angle: Angle
+    latitude: Annotated[Angle, Field(ge=-math.pi / 2, le=math.pi / 2)]
+    speed: Annotated[Speed, Field(ge=0.0)]
+    flight_path_angle: Annotated[Angle, Field(ge=-math.pi / 2, le=math.pi / 2)]
     heading: Angle
 
 
@@ -94,10 +96,10 @@ class AoaSchedule(CaseModel):
     """Angle of attack vs Mach table, linear interpolation (re-entry study Table 5)."""
 
     type: Literal["mach-table"] = "mach-table"
-    mach: list[float]
+    mach: list[Annotated[float, Field(ge=0.0)]]
     angle_of_attack: AngleList
     offset: Angle = 0.0
-    scale: float = 1.0
+    scale: Annotated[float, Field(gt=0.0)] = 1.0
 
     @field_validator("mach")
     @classmethod
@@ -136,9 +138,9 @@ class BankSpec(CaseModel):
     end_speed: Speed | None = None
     start_energy: Annotated[float, Unit("J/kg")] | None = None
     end_energy: Annotated[float, Unit("J/kg")] | None = None
-    reversal_deadband: Angle | None = None
+    reversal_deadband: Annotated[Angle, Field(gt=0.0)] | None = None
     reversal_heading: Angle | None = None
-    reversal_target_latitude: Angle | None = None
+    reversal_target_latitude: Annotated[Angle, Field(ge=-math.pi / 2, le=math.pi / 2)] | None = None
     reversal_target_longitude: Angle | None = None
 
     def bounds(self) -> tuple[float, float]:
@@ -185,31 +187,57 @@ class EventsSpec(CaseModel):
     """
 
     target_altitude: Length | None = None
-    target_mach: float | None = None
+    target_mach: Annotated[float, Field(gt=0.0)] | None = None
     impact_altitude: Length = 0.0
     skip_out: bool = True
     stop_at_skip_out: bool = False
-    max_time: Time = 6000.0
+    max_time: Annotated[Time, Field(gt=0.0)] = 6000.0
+
+    @model_validator(mode="after")
+    def _target_above_impact(self) -> EventsSpec:
+        if self.target_altitude is not None and self.target_altitude < self.impact_altitude:
+            raise FieldError(
+                "target_altitude",
+                f"must not be below impact_altitude ({self.impact_altitude:g} m)",
+                self.target_altitude,
+            )
+        return self
 
 
 class ConstraintsSpec(CaseModel):
     """Monitored path constraints (reported with peak value and time)."""
 
-    heat_flux: HeatFlux | None = None
-    dynamic_pressure: Pressure | None = None
-    load_factor: float | None = None
+    heat_flux: Annotated[HeatFlux, Field(gt=0.0)] | None = None
+    dynamic_pressure: Annotated[Pressure, Field(gt=0.0)] | None = None
+    load_factor: Annotated[float, Field(gt=0.0)] | None = None
 
 
 class SimulationSpec(CaseModel):
-    """Equations of motion, integrator and output sampling."""
+    """Equations of motion, integrator and output sampling.
+
+    ``rtol`` in (0, 1), ``atol`` > 0; ``step`` (the rk4 step, or dopri5's first trial
+    step), ``max_step`` and ``output_step`` > 0; an rk4 step no longer than the output
+    step.
+    """
 
     formulation: Literal["spherical", "cartesian"] = "spherical"
-    integrator: Literal["dopri5", "rk4"] = "dopri5"
-    rtol: float = Field(default=1e-8, gt=0)
+    integrator: Literal["dopri5", "rk4", "dop853"] = "dopri5"
+    rtol: float = Field(default=1e-8, gt=0, lt=1)
     atol: float = Field(default=1e-8, gt=0)
-    step: Time = 1.0
-    max_step: Time = 20.0
-    output_step: Time = 1.0
+    step: Annotated[Time, Field(gt=0.0)] = 1.0
+    max_step: Annotated[Time, Field(gt=0.0)] = 20.0
+    output_step: Annotated[Time, Field(gt=0.0)] = 1.0
+
+    @model_validator(mode="after")
+    def _steps(self) -> SimulationSpec:
+        if self.integrator == "rk4" and self.step > self.output_step:
+            raise FieldError(
+                "step",
+                f"the rk4 step ({self.step:g} s) must not exceed output_step "
+                f"({self.output_step:g} s)",
+                self.step,
+            )
+        return self
 
 
 #: Short names accepted in ``targeting.free`` for the key paths they stand for.
@@ -261,9 +289,13 @@ class TargetingSpec(CaseModel):
         for bound in ("lower", "upper"):
             values = getattr(self, bound)
             if values is not None and len(values) != len(self.free):
-                raise ValueError(
-                    f"{bound} has {len(values)} values for {len(self.free)} free parameters"
+                raise FieldError(
+                    bound, f"{len(values)} values for {len(self.free)} free parameters", values
                 )
+        if self.lower is not None and self.upper is not None:
+            for name, lo, hi in zip(self.free, self.lower, self.upper, strict=True):
+                if lo > hi:
+                    raise FieldError("lower", f"lower bound {lo} above upper {hi} for {name}", lo)
         return self
 
 
@@ -336,6 +368,17 @@ class PointMassCase(CaseModel):
             repeated = sorted({n for n in event_names if event_names.count(n) > 1})
             if repeated:
                 raise ValueError(f"phases[{i}].events: event names repeated: {repeated}")
+        return self
+
+    @model_validator(mode="after")
+    def _start_above_impact(self) -> PointMassCase:
+        start = self.initial
+        if isinstance(start, SphericalInitial) and start.altitude <= self.events.impact_altitude:
+            raise ValueError(
+                f"initial.altitude ({start.altitude:g} m) must be above "
+                f"events.impact_altitude ({self.events.impact_altitude:g} m): the run would "
+                "start underground"
+            )
         return self
 
     def phase_specs(self) -> list[PhaseSpec]:

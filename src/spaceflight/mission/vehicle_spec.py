@@ -43,10 +43,10 @@ class HeatingSpec(CaseModel):
     """
 
     law: Literal["power", "sutton-graves"] = "power"
-    coefficient: float = 1.64e-4
-    density_exponent: float = 0.5
-    velocity_exponent: float = 3.0
-    nose_radius: Length | None = None
+    coefficient: Annotated[float, Field(gt=0.0)] = 1.64e-4
+    density_exponent: Annotated[float, Field(gt=0.0)] = 0.5
+    velocity_exponent: Annotated[float, Field(gt=0.0)] = 3.0
+    nose_radius: Annotated[Length, Field(gt=0.0)] | None = None
 
 
 class AeroTableSpec(CaseModel):
