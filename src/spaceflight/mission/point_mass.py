@@ -12,6 +12,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
+from spaceflight.guidance.laws import BankLaw, BankReversal, ConstantCommand, MachSchedule
 from spaceflight.mission.phases import PhaseEventSpec, PhaseName
 from spaceflight.mission.quantity import (
     Angle,
@@ -108,6 +109,10 @@ class AoaSchedule(CaseModel):
             raise ValueError(f"must be strictly increasing, got {mach}")
         return mach
 
+    def law(self) -> MachSchedule:
+        """The guidance law this section declares."""
+        return MachSchedule(tuple(self.mach), tuple(self.angle_of_attack), self.offset, self.scale)
+
     @model_validator(mode="after")
     def _increasing(self) -> AoaSchedule:
         if len(self.mach) != len(self.angle_of_attack) or len(self.mach) < 2:
@@ -143,6 +148,23 @@ class BankSpec(CaseModel):
     reversal_target_latitude: Annotated[Angle, Field(ge=-math.pi / 2, le=math.pi / 2)] | None = None
     reversal_target_longitude: Angle | None = None
 
+    def law(self) -> BankLaw:
+        """The bank law this section declares (constant, or linear in its variable, with
+        the optional reversals)."""
+        end_value = self.start_value if self.end_value is None else self.end_value
+        start, end = self.bounds()
+        if end_value == self.start_value and (end is None or start == end):
+            start, end = 0.0, 1.0
+        reversal = None
+        if self.reversal_deadband is not None:
+            reversal = BankReversal(
+                self.reversal_deadband,
+                self.reversal_heading,
+                self.reversal_target_latitude,
+                self.reversal_target_longitude,
+            )
+        return BankLaw(self.start_value, end_value, self.variable, start, end, reversal)
+
     def bounds(self) -> tuple[float, float]:
         """``(start, end)`` of the law's variable, SI."""
         key = {"time": "time", "speed": "speed", "specific_energy": "energy"}[self.variable]
@@ -167,6 +189,12 @@ class ConstantAoa(CaseModel):
 
     type: Literal["constant"] = "constant"
     value: Angle = 0.0
+
+    def law(self) -> ConstantCommand:
+        """The guidance law this section declares."""
+        return ConstantCommand(
+            "guidance.angle_of_attack", "angle_of_attack", "value", self.value, "rad"
+        )
 
 
 class GuidanceSpec(CaseModel):

@@ -13,6 +13,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
+from spaceflight.guidance.laws import ConstantCommand
 from spaceflight.mission.quantity import Area, CaseModel, Force, Length, Mass, Time
 from spaceflight.vehicle.coefficients import aero_from_csv
 from spaceflight.vehicle.thrust_curve import thrust_curve_from_csv
@@ -105,6 +106,12 @@ class PropulsionSpec(CaseModel):
     table: DataFile | None = None
     table_variable: Literal["time", "altitude", "ambient_pressure"] = "time"
     thrust_column: Literal["thrust_vacuum", "thrust_sea_level"] = "thrust_vacuum"
+
+    def law(self) -> ConstantCommand:
+        """The throttle command this section declares (a tunable parameter)."""
+        return ConstantCommand(
+            "vehicle.propulsion", "throttle", "throttle", self.throttle, "1", 0.0, 1.0
+        )
 
     @field_validator("table")
     @classmethod

@@ -22,7 +22,7 @@ from spaceflight.dynamics.point_mass import OUTPUT_NAMES as POINT_MASS_OUTPUTS
 from spaceflight.dynamics.point_mass import PointMassDynamics
 from spaceflight.dynamics.point_mass_model import PointMassModel
 from spaceflight.guidance.base import Law
-from spaceflight.guidance.laws import BankLaw, BankReversal, ConstantCommand, MachSchedule
+from spaceflight.guidance.laws import BankLaw, BankReversal, MachSchedule
 from spaceflight.mission.phases import PhaseEventSpec
 from spaceflight.mission.point_mass import GuidanceSpec, PhaseSpec, PointMassCase
 from spaceflight.mission.vehicle_spec import VehicleSpec
@@ -210,43 +210,11 @@ class PointMassSystem:
 
 
 def build_laws(guidance: GuidanceSpec, vehicle: VehicleSpec) -> tuple[Law, ...]:
-    """The laws of a phase: its angle-of-attack and bank laws and the throttle."""
-    aoa = guidance.angle_of_attack
-    if aoa.type == "mach-table":
-        alpha: Law = MachSchedule(
-            tuple(aoa.mach), tuple(aoa.angle_of_attack), aoa.offset, aoa.scale
-        )
-    else:
-        alpha = ConstantCommand(
-            "guidance.angle_of_attack", "angle_of_attack", "value", aoa.value, "rad"
-        )
-    b = guidance.bank
-    end_value = b.start_value if b.end_value is None else b.end_value
-    start, end = b.bounds()
-    if end_value == b.start_value and (end is None or start == end):
-        start, end = 0.0, 1.0
-    reversal = None
-    if b.reversal_deadband is not None:
-        reversal = BankReversal(
-            b.reversal_deadband,
-            b.reversal_heading,
-            b.reversal_target_latitude,
-            b.reversal_target_longitude,
-        )
-    bank = BankLaw(b.start_value, end_value, b.variable, start, end, reversal)
-    laws: list[Law] = [alpha, bank]
+    """The laws of a phase, as its case sections declare them (each section's ``law()``):
+    the angle-of-attack and bank laws, and the throttle of its engine."""
+    laws: list[Law] = [guidance.angle_of_attack.law(), guidance.bank.law()]
     if vehicle.propulsion is not None:
-        laws.append(
-            ConstantCommand(
-                "vehicle.propulsion",
-                "throttle",
-                "throttle",
-                vehicle.propulsion.throttle,
-                "1",
-                0.0,
-                1.0,
-            )
-        )
+        laws.append(vehicle.propulsion.law())
     return tuple(laws)
 
 
