@@ -201,6 +201,7 @@ def test_dispersion_writes_a_summary_listing_its_files(tmp_path: Path) -> None:
     out = tmp_path / "mc"
     (out / "plots").mkdir(parents=True)
     (out / "plots" / "old_run_figure.png").write_bytes(b"old")
+    (out / "summary.json").write_text('{"case": "old", "files": ["plots/old_run_figure.png"]}')
     assert main(["dispersion", POINT_MASS, "--runs", "3", "--no-plots", "--out", str(out)]) == 0
     from spaceflight.io.results import read_summary
 

@@ -267,3 +267,20 @@ def test_sigint_from_outside_during_plotting_exits_130(tmp_path: Path) -> None:
     assert "interrupted" in err and "Traceback" not in err
     assert _consistent(out)["case"] == "first"
     assert not list(out.glob(".spaceflight-*"))
+
+
+@pytest.mark.usefixtures("toy")
+def test_files_no_run_wrote_are_never_removed(tmp_path: Path) -> None:
+    """A folder without a spaceflight summary (the user's project folder): what is in the
+    way is renamed, never deleted."""
+    out = tmp_path / "project"
+    (out / "plots").mkdir(parents=True)
+    (out / "plots" / "my_figure.svg").write_text("mine")
+    (out / "summary.json").write_text('{"my": "own"}')
+    (out / "runs.csv").write_text("mine\n")
+    api.write_outputs(api.run(_case(tmp_path, "here")), out)
+    assert (out / "plots.before-spaceflight" / "my_figure.svg").read_text() == "mine"
+    assert (out / "summary.json.before-spaceflight").read_text() == '{"my": "own"}'
+    assert (out / "runs.csv").read_text() == "mine\n"  # not in the way: untouched
+    assert read_summary(out)["case"] == "here"
+    assert sorted(p.name for p in (out / "plots").iterdir()) == ["altitude.png", "speed.png"]

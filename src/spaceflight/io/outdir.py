@@ -195,16 +195,33 @@ class OutputFolder:
 
     # --- commit ------------------------------------------------------------------------
 
-    def _previous_files(self) -> list[str]:
+    def _previous_run(self) -> dict | None:
+        """The summary of the spaceflight run the folder holds (an object with "case")."""
+        try:
+            data = json.loads((self.path / SUMMARY_FILE).read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            return None
+        return data if isinstance(data, dict) and "case" in data else None
+
+    @staticmethod
+    def _previous_files(summary: dict) -> list[str]:
         """Top-level names of the previous run's files: its summary's list and known names."""
         names = set(RESULT_NAMES)
-        with contextlib.suppress(OSError, ValueError, TypeError, AttributeError):
-            listed = json.loads((self.path / SUMMARY_FILE).read_text(encoding="utf-8"))
-            for name in listed.get("files", []):
-                parts = Path(str(name)).parts
-                if parts and ".." not in parts and not Path(str(name)).is_absolute():
-                    names.add(parts[0])
+        listed = summary.get("files", [])
+        for name in listed if isinstance(listed, list) else []:
+            parts = Path(str(name)).parts
+            if parts and ".." not in parts and not Path(str(name)).is_absolute():
+                names.add(parts[0])
         return sorted(names)
+
+    def _aside(self, name: str) -> Path:
+        """A free name to keep a file that no spaceflight run wrote: NAME.before-spaceflight."""
+        for count in itertools.count():
+            suffix = ".before-spaceflight" + (f"-{count}" if count else "")
+            candidate = self.path / (name + suffix)
+            if not candidate.exists():
+                return candidate
+        raise AssertionError("unreachable")
 
     def commit(self, summary_text: str | None = None) -> dict[str, Path]:
         """Replace the folder's previous result files by the staged ones, summary last.
@@ -247,16 +264,29 @@ class OutputFolder:
         return dict(self.committed)
 
     def _swap(self, staged: Sequence[str], with_summary: bool) -> None:
+        """Clear the previous run's files, move the staged ones in, the summary last.
+
+        A previous spaceflight run (its ``summary.json`` names a case) is removed: its
+        listed files, the known result names and ``plots/``. Files that no spaceflight
+        run wrote are never removed: one in the way is renamed NAME.before-spaceflight.
+        """
         old = self.staging / ".previous"
         old.mkdir(exist_ok=True)
         summary = self.path / SUMMARY_FILE
-        if summary.exists():  # first: the folder stops claiming to hold a complete set
-            os.replace(summary, old / SUMMARY_FILE)
-        for name in self._previous_files():
-            current = self.path / name
-            if name != SUMMARY_FILE and (current.exists() or current.is_symlink()):
-                os.replace(current, old / name)
-        for top in sorted({Path(name).parts[0] for name in staged}):
+        tops = sorted({Path(name).parts[0] for name in staged})
+        previous = self._previous_run()
+        if previous is not None:
+            os.replace(summary, old / SUMMARY_FILE)  # the folder stops claiming a full set
+            for name in self._previous_files(previous):
+                current = self.path / name
+                if name != SUMMARY_FILE and (current.exists() or current.is_symlink()):
+                    os.replace(current, old / name)
+        else:
+            for name in [*tops, *([SUMMARY_FILE] if with_summary else [])]:
+                current = self.path / name
+                if current.exists() or current.is_symlink():
+                    os.replace(current, self._aside(name))
+        for top in tops:
             os.replace(self.staging / top, self.path / top)
         if with_summary:
             os.replace(self.staging / SUMMARY_FILE, summary)
