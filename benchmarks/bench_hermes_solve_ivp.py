@@ -1,16 +1,21 @@
-"""Benchmark: hermes-aoa-bank, compiled CasADi model vs SciPy solve_ivp with NumPy.
+"""Benchmark: hermes-aoa-bank, compiled engine vs SciPy solve_ivp with NumPy, and vs its floor.
 
-Issue 2, sec. 10: ``hermes-aoa-bank``, adaptive at rtol 1e-8, wall time after the model
-is built, against a plain SciPy ``solve_ivp`` (RK45, rtol = atol = 1e-8) with a NumPy
-right-hand side of the same equations (``benchmarks/numpy_point_mass.py``) and the same
-terminal event (altitude 10 km): target >= 20x. Two baselines are timed: the aerodynamic
-table through ``scipy.interpolate.RegularGridInterpolator`` (as the issue's brief asks),
-and through a hand-written bilinear interpolation (a tuned NumPy baseline). Also the
-whole ``spaceflight run`` process (target < 3 s), with and without plots.
+Issue 2, sec. 10 and issue 6: ``hermes-aoa-bank``, adaptive at rtol 1e-8, wall time
+after the model is built, against a plain SciPy ``solve_ivp`` (RK45, rtol = atol = 1e-8)
+with a NumPy right-hand side of the same equations (``benchmarks/numpy_point_mass.py``)
+and the same terminal event (altitude 10 km): target >= 20x. Two baselines are timed:
+the aerodynamic table through ``scipy.interpolate.RegularGridInterpolator``, and through
+a hand-written bilinear interpolation (a tuned NumPy baseline; the issue's figure).
+
+The floor (issue 6: within 1.3x): all of the engine's step attempts (accepted and
+rejected, the same sequence) chained in one compiled call (``mapaccum`` of the same
+dopri5 step, code-generated at -O2), without events, their location or any Python.
+
+Also the whole ``spaceflight run`` process (target < 3 s), with and without plots.
 
 Timed: only the integration from the interface to the 10 km event.
 Not timed: case loading, ``build_system``, ``.functions`` and the compilation of the
-integrator's step/chunk Functions (package); building the interpolators (baseline).
+engine's library (cached on disk); building the interpolators (baseline).
 
 Usage::
 
@@ -28,6 +33,7 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
 from scipy.integrate import solve_ivp
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -36,13 +42,28 @@ from numpy_point_mass import NumpyPointMass  # noqa: E402
 
 from spaceflight.io.casefile import load_case  # noqa: E402
 from spaceflight.mission.initial_state import initial_state  # noqa: E402
-from spaceflight.simulate import engine  # noqa: E402
+from spaceflight.simulate import dopri5, engine  # noqa: E402
+from spaceflight.simulate.codegen import compile_function  # noqa: E402
 from spaceflight.simulate.point_mass import settings_of  # noqa: E402
 from spaceflight.simulate.point_mass_build import build_system  # noqa: E402
 
 CASE = "hermes-aoa-bank"
 TARGET_RATIO = 20.0
 TARGET_CLI_S = 3.0
+TARGET_FLOOR = 1.3
+
+
+def floor_runner(fns, settings, x0, p, t_max, attempts):
+    """All ``attempts`` step attempts of the engine in one compiled call (the floor)."""
+    method = engine.method_functions(fns, settings)
+    step = dopri5.step_function(fns.rhs, settings)  # the engine's step, without its events
+    chained, backend = compile_function(
+        step.mapaccum("chained_steps", attempts, 1), flags=("-O2",)
+    )
+    carry = [] if method["carry"] is None else np.asarray(method["carry"](0.0, x0, p)).ravel()
+    z0 = np.concatenate(([0.0, settings.step], x0, carry))
+    tol = np.array([settings.rtol, settings.atol])
+    return (lambda: chained(z0, p, t_max, tol)), backend
 
 
 def best_of(n: int, fn) -> tuple[float, object]:
@@ -77,9 +98,12 @@ def main() -> None:
           f"max_step {settings.max_step:g} s; build + compile (not timed) {build_s:.2f} s, "
           f"backend {compiled.backend!r}")
 
+    first = engine.integrate(fns, x0, p, t_max, settings, compiled=compiled)
+    floor, floor_backend = floor_runner(fns, settings, x0, p, t_max, first.steps_attempted)
     runners = {
         "spaceflight": lambda: engine.integrate(fns, x0, p, t_max, settings, compiled=compiled),
         "spaceflight-vm": lambda: engine.integrate(fns, x0, p, t_max, settings, compiled=vm),
+        "floor": floor,
     }
     baselines = {"RegularGridInterpolator aero": False, "hand-written bilinear aero": True}
     for label, hand in baselines.items():
@@ -108,6 +132,12 @@ def main() -> None:
           f"({len(run.times) - 1} accepted, {run.steps_rejected} rejected steps); "
           f"final event {run.events[-1].name} at {t_end_pkg:.3f} s")
     print(f"  (same on CasADi's virtual machine, no C code generation: {t_pkg_vm * 1e3:.1f} ms)")
+    t_floor = best["floor"]
+    ratio = t_pkg / t_floor
+    verdict = "meets" if ratio <= TARGET_FLOOR else "MISSES"
+    print(f"floor: the {run.steps_attempted} step attempts chained in one compiled call "
+          f"(backend {floor_backend!r}): best of {args.repeat}: {t_floor * 1e3:.2f} ms; "
+          f"ratio spaceflight / floor = {ratio:.2f}x ({verdict} the <= {TARGET_FLOOR}x target)")
     for label in baselines:
         t_sp, sol = best[label], outputs[label]
         t_end_sp = float(sol.t_events[0][0])

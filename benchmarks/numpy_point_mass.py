@@ -94,7 +94,7 @@ class NumpyPointMass:
         case = system.case
         if system.bank.variable != "time" or system.reversal is not None:
             raise ValueError("baseline supports a bank law linear in time without reversals")
-        if model.thrust is not None or case.environment.atmosphere != "us76":
+        if getattr(model, "propulsion", None) is not None or case.environment.atmosphere != "us76":
             raise ValueError("baseline supports an unpowered glider in US76 only")
         self = cls(
             mu=model.gravity.mu, equatorial_radius=model.shape.equatorial_radius,

@@ -16,7 +16,7 @@ from spaceflight.mission.initial_state import initial_state
 from spaceflight.mission.point_mass import PointMassCase
 from spaceflight.simulate.batch import BatchResult, integrate_batch
 from spaceflight.simulate.engine import compile_system
-from spaceflight.simulate.point_mass import settings_of
+from spaceflight.simulate.point_mass import _CONSTRAINTS, settings_of
 from spaceflight.simulate.point_mass_build import build_system
 
 
@@ -75,9 +75,9 @@ def monte_carlo(
         ``lift_factor``, ``drag_factor``), ``end_event``, ``end_time_s``, the final
         ``altitude_m``, ``mach``, ``latitude_deg``, ``longitude_deg``, and the peaks
         ``max_heat_flux_W_m2``, ``max_dynamic_pressure_Pa``, ``max_load_factor_g``.
-        The peaks are the largest values at the integrator's accepted steps (not refined
-        between steps as single runs' constraint peaks are): for the nominal
-        hermes-aoa-bank run 435,575 W/m^2 against the single run's 435,614 W/m^2.
+        The peaks of the case's constrained outputs are located between the steps as a
+        single run's constraint peaks are (run 0 gives the single run's figures); the
+        others are the largest values at the integrator's accepted steps.
     """
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs}")
@@ -89,8 +89,6 @@ def monte_carlo(
             "monte_carlo disperses the flight-path angle of the spherical state: "
             "use simulation.formulation = 'spherical'"
         )
-    if any(s.action == "flip" for s in fns.event_specs):
-        raise ValueError("bank reversals are not supported in batches")
     rng = np.random.default_rng(seed)
     draw = lambda half: rng.uniform(-half, half, runs) if half else np.zeros(runs)  # noqa: E731
     dfpa, dden, dlift, ddrag = (
@@ -110,7 +108,10 @@ def monte_carlo(
     params[:, names.index("drag_scale")] *= 1.0 + ddrag
     settings = settings_of(case)
     compiled = compile_system(fns, settings)
-    batch = integrate_batch(fns, states, params, case.events.max_time, settings, compiled, progress)
+    refine = tuple(c for n, c in _CONSTRAINTS.items() if getattr(case.constraints, n) is not None)
+    batch = integrate_batch(
+        fns, states, params, case.events.max_time, settings, compiled, progress, refine
+    )
     col = {n: i for i, n in enumerate(fns.output_names)}
     table = pd.DataFrame(
         {
@@ -125,6 +126,8 @@ def monte_carlo(
     for name in ("altitude_m", "mach", "latitude_deg", "longitude_deg", "velocity_mps"):
         table[name] = batch.end_outputs[:, col[name]]
     for name in ("heat_flux_W_m2", "dynamic_pressure_Pa", "load_factor_g"):
-        table["max_" + name] = batch.peak_outputs[:, col[name]]
+        refined = batch.refined_peaks.get(name)
+        peaks = batch.peak_outputs[:, col[name]] if refined is None else refined[:, 0]
+        table["max_" + name] = peaks
     table["failure"] = batch.failure
     return MonteCarloResult(table, batch, compiled.backend)

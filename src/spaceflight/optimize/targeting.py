@@ -212,7 +212,7 @@ def target_case(
     p_sym = ca.MX(ca.DM(p_nominal))
     for k, i in enumerate(index):
         p_sym[i] = w[k]
-    t_f = w[-1]
+    t_f = w[-1] * t_f0
     _, records = chunk(ca.vertcat(0.0, t_f / n_steps, ca.DM(x0)), p_sym, t_f, ca.DM([1.0, 1.0]))
     nx = x0.size
     t_nodes = records[0, :]
@@ -251,9 +251,9 @@ def target_case(
     )
     started = time.perf_counter()
     sol = solver(
-        x0=np.concatenate((p0, [t_f0])),
-        lbx=lower + [0.5 * t_f0],
-        ubx=upper + [3.0 * t_f0],
+        x0=np.concatenate((p0, [1.0])),
+        lbx=lower + [0.5],
+        ubx=upper + [3.0],
         lbg=lbg,
         ubg=ubg,
     )
@@ -286,7 +286,7 @@ def target_case(
         nlp_miss={
             "altitude_m": float(g_opt[0] * 1000.0),
             "mach": float(g_opt[1]),
-            "final_time_s": float(w_opt[-1]),
+            "final_time_s": float(w_opt[-1] * t_f0),
         },
         result=result,
         targeted_raw=None
@@ -295,5 +295,5 @@ def target_case(
         iterations=int(stats.get("iter_count", 0)),
         solve_time_s=solve_time,
         status=str(stats.get("return_status", "")),
-        info={"nodes": n_steps, "node_step_s": float(w_opt[-1]) / n_steps, "free": free},
+        info={"nodes": n_steps, "node_step_s": float(w_opt[-1] * t_f0) / n_steps, "free": free},
     )

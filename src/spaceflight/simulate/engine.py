@@ -1,4 +1,10 @@
-"""The simulation loop: chunks of compiled steps, event location, output sampling."""
+"""The simulation engine: one compiled call per integration, event location, sampling.
+
+:func:`compile_system` builds a system's Functions and its loop (the C driver of
+:mod:`spaceflight.simulate.cloop`, or the Python loop of :mod:`spaceflight.simulate.pyloop`
+where no compiler exists); :func:`integrate` runs one integration; :func:`sample` and
+:func:`peak` read outputs off it along the integrator's own steps.
+"""
 
 from __future__ import annotations
 
@@ -9,14 +15,18 @@ import casadi as ca
 import numpy as np
 
 from spaceflight._numerics import bracketed_maximum
+from spaceflight.simulate import dopri5, driver_c
+from spaceflight.simulate.cloop import CompiledLoop, build_library
 from spaceflight.simulate.codegen import compile_function
-from spaceflight.simulate.events import EventSpec, locate
+from spaceflight.simulate.events import EventSpec
 from spaceflight.simulate.integrators import (
     IntegratorSettings,
     chunk_function,
     single_step_function,
     step_function,
 )
+from spaceflight.simulate.loop import LoopConfig, make_config
+from spaceflight.simulate.pyloop import PyLoop
 from spaceflight.simulate.result import Event
 
 
@@ -61,14 +71,18 @@ class Integration:
     failure: str | None
     steps_rejected: int = 0
     extras: dict = field(default_factory=dict)
+    steps_attempted: int = 0
 
 
 @dataclass
 class Compiled:
-    """The Functions the loop calls, built once per (system, settings).
+    """The Functions and the loop of one (system, settings), built once.
 
-    ``step``, ``single``, ``events`` and ``outputs`` are compiled to C where a compiler
-    exists (:mod:`spaceflight.simulate.codegen`); ``backend`` says how they run.
+    ``step``, ``single``, ``events`` and ``outputs`` come from the compiled driver
+    library where a C compiler exists (:mod:`spaceflight.simulate.cloop`), otherwise they
+    are evaluated by CasADi's virtual machine; ``loop`` runs whole integrations (the C
+    driver, or :class:`~spaceflight.simulate.pyloop.PyLoop` with the same semantics);
+    ``backend`` says which.
     """
 
     step: ca.Function
@@ -78,17 +92,57 @@ class Compiled:
     outputs: ca.Function
     events_map: ca.Function
     backend: str
+    carry: ca.Function | None = None
+    loop: CompiledLoop | PyLoop | None = None
+    carried: int = 0
 
 
 _CHUNK = 64
 
 
-def compile_system(
-    system: OdeSystem, settings: IntegratorSettings, codegen: bool = True
-) -> Compiled:
-    """Build (and, where a C compiler exists, compile) the Functions of ``system``.
+def method_functions(system: OdeSystem, settings: IntegratorSettings) -> dict:
+    """The Functions the loop calls: ``step`` (with the events at its end point as a
+    third output), ``carry`` (None when the method carries no state), ``events``,
+    ``single`` and ``outputs``.
 
-    The chunk of ``_CHUNK`` steps chains the compiled step with ``mapaccum``.
+    dopri5 is the first-same-as-last step with the PI controller
+    (:mod:`spaceflight.simulate.dopri5`); other methods take their step from
+    :func:`spaceflight.simulate.integrators.step_function`. Events are located and
+    outputs sampled along the dopri5 single step (the DOP853 one for ``dop853``).
+    """
+    if settings.method == "dopri5":
+        step = dopri5.step_function(system.rhs, settings, system.events)
+        carry = dopri5.carry_function(system.rhs)
+    else:
+        step, carry = _with_events(step_function(system.rhs, settings), system.events), None
+    return {
+        "step": step,
+        "carry": carry,
+        "events": system.events,
+        "single": single_step_function(
+            system.rhs, "dop853" if settings.method == "dop853" else "dopri5"
+        ),
+        "outputs": system.outputs,
+    }
+
+
+def _with_events(step: ca.Function, events: ca.Function) -> ca.Function:
+    """``step`` with a third output: the events at the record's time and state."""
+    sym = ca.SX if step.is_a("SXFunction") else ca.MX
+    args = [sym.sym(step.name_in(i), step.sparsity_in(i)) for i in range(step.n_in())]
+    z_next, record = step.call(args)
+    nx = events.size1_in(1)
+    e_next = ca.densify(events(record[0], record[1 : 1 + nx], args[1]))
+    return ca.Function(
+        "step", args, [ca.densify(z_next), ca.densify(record), e_next],
+        step.name_in(), [*step.name_out(), "e_next"],
+    )
+
+
+def compile_system(
+    system: OdeSystem, settings: IntegratorSettings, codegen: bool = True, driver: bool = True
+) -> Compiled:
+    """Build (and, where a C compiler exists, compile) the Functions and loop of ``system``.
 
     Parameters
     ----------
@@ -96,57 +150,96 @@ def compile_system(
     settings : IntegratorSettings
         The integrator whose step is built.
     codegen : bool
-        Compile to C when a compiler exists (otherwise CasADi's virtual machine runs).
+        Compile to C when a compiler exists (otherwise CasADi's virtual machine runs the
+        Functions and the Python loop the integration).
+    driver : bool
+        Use the compiled C driver for whole integrations (False: the Python loop over
+        the compiled Functions, for comparisons).
 
     Returns
     -------
     Compiled
     """
-    step, backend = compile_function(step_function(system.rhs, settings), codegen)
-    single, _ = compile_function(single_step_function(system.rhs), codegen)
-    events, _ = compile_function(system.events, codegen)
-    outputs, _ = compile_function(system.outputs, codegen)
+    fns = method_functions(system, settings)
+    library = build_library(fns) if codegen else None
+    if library is not None:
+        c_loop = CompiledLoop(library)
+        fns = {n: (c_loop.external(n) if f is not None else None) for n, f in fns.items()}
+        backend = "c"
+    else:
+        _, backend = compile_function(system.events, codegen)
+        backend = backend if backend.startswith("vm") else "vm: driver compilation failed"
+    loop = c_loop if library is not None and driver else PyLoop(fns)
+    nx = system.rhs.size1_in(1)
     return Compiled(
-        step=step,
-        chunk=chunk_function(step, _CHUNK),
-        single=single,
-        events=events,
-        outputs=outputs,
-        events_map=events.map(_CHUNK),
+        step=fns["step"],
+        chunk=chunk_function(fns["step"], _CHUNK),
+        single=fns["single"],
+        events=fns["events"],
+        outputs=fns["outputs"],
+        events_map=fns["events"].map(_CHUNK),
         backend=backend,
+        carry=fns["carry"],
+        loop=loop,
+        carried=fns["step"].size1_in(0) - 2 - nx,
     )
 
 
-def _first_crossing(
-    specs: tuple[EventSpec, ...], column: np.ndarray, armed: list[bool]
-) -> tuple[int, list[int]] | None:
-    """First step with an event crossing, vectorised over the chunk.
+def loop_config(
+    system: OdeSystem,
+    c: Compiled,
+    settings: IntegratorSettings,
+    t_max: float,
+    track: bool = False,
+    refine: tuple[str, ...] = (),
+) -> LoopConfig:
+    """The loop configuration of ``system`` (``track``: running maxima of all outputs;
+    ``refine``: output names whose maxima are refined between steps)."""
+    names = system.output_names
+    return make_config(
+        system.event_specs,
+        settings,
+        t_max,
+        system.rhs.size1_in(1),
+        system.rhs.size1_in(2),
+        c.carried,
+        len(names) if track or refine else 0,
+        tuple(names.index(n) for n in refine),
+    )
 
-    ``column[:, 0]`` holds the event values before the chunk, ``column[:, k + 1]`` those
-    after step k. Events with an ``arm_margin`` count only after the step at which they
-    are armed; ``armed`` is updated in place up to the returned step.
-    """
-    before, after = column[:, :-1], column[:, 1:]
-    direction = np.array([s.direction for s in specs])[:, None]
-    with np.errstate(invalid="ignore"):
-        down = (before > 0.0) & (after <= 0.0) & (direction <= 0)
-        up = (before < 0.0) & (after >= 0.0) & (direction >= 0)
-    cross = down | up
-    n = after.shape[1]
-    arm_step = np.full(len(specs), -1)
-    for j, spec in enumerate(specs):
-        if not armed[j]:
-            below = np.flatnonzero(after[j] < -spec.arm_margin)
-            arm_step[j] = below[0] if below.size else n
-            cross[j, : arm_step[j] + 1] = False
-    steps = np.flatnonzero(cross.any(axis=0))
-    last = steps[0] if steps.size else n - 1
-    for j in range(len(specs)):
-        if not armed[j] and arm_step[j] <= last:
-            armed[j] = True
-    if not steps.size:
+
+def failure_message(
+    system: OdeSystem, settings: IntegratorSettings, code: int, t: float, h: float, j: int,
+    x0: np.ndarray,
+) -> str | None:
+    """The failure message of a loop's failure code (None for no failure)."""
+    if code == driver_c.FAIL_NONE:
         return None
-    return int(steps[0]), [int(j) for j in np.flatnonzero(cross[:, steps[0]])]
+    if code == driver_c.FAIL_INITIAL:
+        return f"t = {t:.3f} s: initial state is not finite ({x0})"
+    if code == driver_c.FAIL_EVENT:
+        spec = system.event_specs[j]
+        return f"t = {t:.3f} s: {spec.message or spec.name}"
+    if code == driver_c.FAIL_NONFINITE:
+        return f"t = {t:.3f} s: the state became NaN/inf (non-finite right-hand side)"
+    if code == driver_c.FAIL_COLLAPSE:
+        return (
+            f"t = {t:.3f} s: the step size collapsed to {h:.3g} s "
+            "(non-finite or stiff right-hand side)"
+        )
+    if code == driver_c.FAIL_MINSTEP:
+        return (
+            f"t = {t:.6f} s: the step size stays below {settings.min_step:g} s "
+            "(a discontinuous or stiff right-hand side; in the Cartesian form, lift in "
+            "exactly vertical flight, where the bank angle is undefined)"
+        )
+    return f"t = {t:.3f} s: step budget of {settings.max_steps} steps exceeded"
+
+
+def event_list(system: OdeSystem, events: list[tuple[int, float]]) -> list[Event]:
+    """Loop events (row, time) as named :class:`Event` s (row -1: ``time_limit``)."""
+    specs = system.event_specs
+    return [Event(specs[j].name if j >= 0 else "time_limit", t) for j, t in events]
 
 
 def integrate(
@@ -161,11 +254,13 @@ def integrate(
 ) -> Integration:
     """Integrate ``system`` from ``(t0, x0)`` until a stop event, a failure or ``t_max``.
 
-    Events are checked at every accepted step and located inside it by root finding
-    (:func:`spaceflight.simulate.events.locate`), never by the output step; when several
-    cross in one step the earliest is handled. A non-finite state stops the run as a
-    failure at the last finite point, and a failure condition already met at ``t0``
-    stops it at once.
+    The whole integration is one call of the compiled driver (or of the Python loop with
+    the same semantics, :mod:`spaceflight.simulate.loop`): step-size control, event
+    detection at every accepted step, event location inside the step by root finding
+    (:func:`spaceflight.simulate.events.locate`, never by the output step; when several
+    cross in one step the earliest is handled), event actions and failures. A non-finite
+    state stops the run as a failure at the last finite point, and a failure condition
+    already met at ``t0`` stops it at once.
 
     Parameters
     ----------
@@ -182,7 +277,7 @@ def integrate(
     t0 : float
         Initial time, [s].
     progress : callable, optional
-        ``progress(t)`` after each chunk of steps, t in [s].
+        ``progress(t)`` every 1024 step attempts, t in [s].
     compiled : Compiled, optional
         Pre-built Functions (:func:`compile_system`); built here when omitted.
 
@@ -192,132 +287,23 @@ def integrate(
         Accepted points, parameter segments, events and the failure message (or None).
     """
     c = compiled or compile_system(system, settings)
-    tol = np.array([settings.rtol, settings.atol])
-    p = np.asarray(p0, dtype=float).copy()
-    params = [p.copy()]
-    x = np.asarray(x0, dtype=float).copy()
-    t = float(t0)
-    times, states, segs = [t], [x.copy()], [0]
-    specs = system.event_specs
-    e_prev = np.asarray(c.events(t, x, p)).ravel()
-    armed = [s.arm_margin is None for s in specs]
-    events: list[Event] = []
-    failure: str | None = None
-    rejected = 0
-    h = settings.step
-    if not np.all(np.isfinite(x)):
-        failure = f"t = {t:.3f} s: initial state is not finite ({x})"
-    for j, spec in enumerate(specs):  # a failure condition already met at the start
-        if failure is None and spec.action == "failure" and not e_prev[j] > 0.0:
-            failure = f"t = {t:.3f} s: {spec.message or spec.name}"
-            events.append(Event(spec.name, t))
-    while failure is None:
-        z_all, rec = c.chunk(np.concatenate(([t, h], x)), p, t_max, tol)
-        rec = np.asarray(rec)
-        z_last = np.asarray(z_all[:, -1]).ravel()
-        acc = (rec[-2] > 0.5) & (rec[-1] > 0.0)
-        rejected += int(np.sum(rec[-2] < 0.5))
-        rt, rx = rec[0, acc], rec[1:-2, acc]
-        bad = ~np.all(np.isfinite(rx), axis=0)
-        if bad.any():
-            k_bad = int(np.argmax(bad))
-            rt, rx = rt[:k_bad], rx[:, :k_bad]
-            failure = (
-                f"t = {rt[-1] if rt.size else t:.3f} s: the state became NaN/inf "
-                "(non-finite right-hand side)"
-            )
-        stop_here = None
-        if rt.size:
-            ev = np.asarray(
-                c.events_map(
-                    np.pad(rt, (0, _CHUNK - rt.size), mode="edge"),
-                    np.pad(rx, ((0, 0), (0, _CHUNK - rt.size)), mode="edge"),
-                    p,
-                )
-            )[:, : rt.size]
-            column = np.concatenate((e_prev[:, None], ev), axis=1)
-            stop_here = _first_crossing(specs, column, armed)
-        if stop_here is None and rt.size == 0 and failure is None:
-            h_next = float(z_last[1])
-            if not np.isfinite(h_next) or h_next < 1e-10:
-                failure = (
-                    f"t = {t:.3f} s: the step size collapsed to {h_next:.3g} s "
-                    "(non-finite or stiff right-hand side)"
-                )
-                break
-        attempted = len(times) + rejected
-        if (
-            failure is None
-            and stop_here is None
-            and rt.size == _CHUNK
-            and (np.all(np.diff(np.concatenate(([t], rt))) < settings.min_step))
-        ):
-            failure = (
-                f"t = {rt[-1]:.6f} s: the step size stays below {settings.min_step:g} s "
-                "(a discontinuous or stiff right-hand side; in the Cartesian form, lift in "
-                "exactly vertical flight, where the bank angle is undefined)"
-            )
-        elif failure is None and attempted > settings.max_steps:
-            failure = f"t = {t:.3f} s: step budget of {settings.max_steps} steps exceeded"
-        if stop_here is None:
-            times.extend(rt.tolist())
-            states.extend(rx.T.copy())
-            segs.extend([len(params) - 1] * rt.size)
-            if rt.size:
-                e_prev = ev[:, -1]
-                t, x = float(rt[-1]), rx[:, -1].copy()
-            h = float(z_last[1])
-            if progress is not None:
-                progress(t)
-            if failure is None and t >= t_max - 1e-12:
-                events.append(Event("time_limit", t))
-                break
-            continue
-        k, hits = stop_here
-        times.extend(rt[:k].tolist())
-        states.extend(rx[:, :k].T.copy())
-        segs.extend([len(params) - 1] * k)
-        t_a, x_a = (float(rt[k - 1]), rx[:, k - 1]) if k > 0 else (t, x)
-        # several events may cross inside one step: the earliest one is handled
-        located = [
-            (*locate(c.single, c.events, j, t_a, x_a, p, float(rt[k]) - t_a), j) for j in hits
-        ]
-        t_e, x_e, j = min(located, key=lambda item: item[0])
-        times.append(t_e)
-        states.append(x_e)
-        segs.append(len(params) - 1)
-        spec = specs[j]
-        events.append(Event(spec.name, t_e))
-        t, x = t_e, x_e.copy()
-        h = max(float(rt[k]) - t_a, 1e-6)
-        if spec.action in ("stop", "goto"):
-            break
-        if spec.action == "failure":
-            failure = f"t = {t_e:.3f} s: {spec.message or spec.name}"
-            break
-        if spec.action == "flip":
-            p = p.copy()
-            p[spec.flip_index] = -p[spec.flip_index]
-            params.append(p.copy())
-            # the flipped point starts the new segment as well
-            times.append(t_e)
-            states.append(x_e.copy())
-            segs.append(len(params) - 1)
-        e_prev = np.asarray(c.events(t, x, p)).ravel()
-        if spec.action != "flip":
-            # the located crossing must not trigger again from its own root; after a flip
-            # the event function has jumped away from zero and keeps its true value
-            e_prev[j] = 0.0
-        if progress is not None:
-            progress(t)
+    x0 = np.asarray(x0, dtype=float)
+    cfg = loop_config(system, c, settings, t_max)
+    raw = c.loop.run(cfg, x0, np.asarray(p0, dtype=float), float(t0), progress)
+    failure = None
+    if raw.end == driver_c.END_FAILURE:
+        failure = failure_message(
+            system, settings, raw.fail, raw.fail_time, raw.fail_step, raw.fail_event, x0
+        )
     return Integration(
-        times=np.asarray(times),
-        states=np.asarray(states),
-        segment=np.asarray(segs),
-        parameters=params,
-        events=events,
+        times=raw.times,
+        states=raw.states,
+        segment=raw.segment,
+        parameters=raw.parameters,
+        events=event_list(system, raw.events),
         failure=failure,
-        steps_rejected=rejected,
+        steps_rejected=raw.rejected,
+        steps_attempted=raw.attempts,
     )
 
 
