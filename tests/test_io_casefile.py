@@ -234,7 +234,18 @@ def test_pydantic_errors_quote_the_raw_value_and_the_si_unit() -> None:
     error = _error(_with("", 'mass = "1200 kg"', 'mass = "-5 kg"'))
     assert error.key_path == "vehicle.mass"
     assert error.value == "-5 kg"
-    assert "greater than 0" in error.expected and "(compared in kg)" in error.expected
+    assert error.expected == "should be greater than 0 kg"
+
+
+def test_angle_bounds_are_stated_in_degrees() -> None:
+    class Site(CaseModel):
+        latitude: Annotated[Angle, Field(ge=-math.pi / 2, le=math.pi / 2)]
+
+    with pytest.raises(CaseError) as info:
+        validate_case(Site, {"latitude": "95 deg"}, "s.toml")
+    assert str(info.value) == (
+        "case file 's.toml': latitude = '95 deg': should be less than or equal to 90 deg"
+    )
 
 
 def test_missing_required_key() -> None:

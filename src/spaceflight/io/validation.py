@@ -9,6 +9,7 @@ is in the file (``'-5 km'``) rather than the converted SI float.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Mapping
 from typing import Any
 
@@ -92,6 +93,30 @@ def _expected(error: Mapping[str, Any], parts: tuple[str | int, ...]) -> str:
     return message
 
 
+_BOUNDS = {
+    "greater_than": ("gt", "greater than"),
+    "greater_than_equal": ("ge", "greater than or equal to"),
+    "less_than": ("lt", "less than"),
+    "less_than_equal": ("le", "less than or equal to"),
+}
+
+
+def _bound(error: Mapping[str, Any], si_unit: str | None) -> str | None:
+    """A range error with its bound in the key's unit: ``should be less than or equal to
+    90 deg`` (angles in degrees), ``should be greater than 0 s``; None for other errors."""
+    kind = error.get("type", "")
+    if kind not in _BOUNDS:
+        return None
+    name, words = _BOUNDS[kind]
+    value = (error.get("ctx") or {}).get(name)
+    if not isinstance(value, (int, float)):
+        return None
+    if si_unit == "rad":
+        return f"should be {words} {math.degrees(value):.10g} deg"
+    unit = f" {si_unit}" if si_unit else ""
+    return f"should be {words} {value:.10g}{unit}"
+
+
 def _split(key: str) -> tuple[str | int, ...]:
     """``"a.b[2]"`` -> ``("a", "b", 2)``."""
     parts: list[str | int] = []
@@ -131,7 +156,10 @@ def issues_from_validation_error(
             parts = (*parts, *_split(cause.key))
         key_path = format_key_path(parts)
         expected = cause.expected if isinstance(cause, FieldError) else _expected(entry, parts)
-        if key_path in si_units and entry.get("type") not in ("missing", "extra_forbidden"):
+        bound = _bound(entry, si_units.get(key_path))
+        if bound is not None:
+            expected = bound
+        elif key_path in si_units and entry.get("type") not in ("missing", "extra_forbidden"):
             expected += f" (compared in {si_units[key_path]})"
         value = NO_VALUE if entry.get("type") == "missing" else _raw_value(parts, raw)
         issues.append(CaseIssue(key_path, value, expected))
