@@ -226,3 +226,19 @@ def test_warnings_are_one_line_without_source_location(
     assert main(["cases"]) == 0
     err = capsys.readouterr().err
     assert err == "warning: invalid value encountered in divide\n"
+
+
+def test_output_cut_short_by_the_reader_still_writes_the_files(tmp_path: Path) -> None:
+    """``spaceflight run CASE | head -1``: the reader goes away, the run still finishes."""
+    out = tmp_path / "cut"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "spaceflight.cli.main", "run", "isee3-stability-spinning",
+         "--no-plots", "--out", str(out)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )
+    process.stdout.close()  # nobody reads the summary table
+    err = process.stderr.read()
+    process.stderr.close()
+    assert process.wait(timeout=120) == 0, err
+    assert "Traceback" not in err and "BrokenPipe" not in err
+    assert (out / "summary.json").is_file()

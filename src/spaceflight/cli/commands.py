@@ -8,6 +8,7 @@ every file through it (staged, renamed into place, ``summary.json`` last).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import re
 import sys
@@ -22,10 +23,41 @@ __all__ = ["cmd_cases", "cmd_dispersion", "cmd_run", "cmd_target"]
 _MARGIN_UNITS = {"heat_flux": "W/m^2", "dynamic_pressure": "Pa", "load_factor": "g"}
 
 
+class _PipeSafe:
+    """A text stream that goes quiet when its reader has gone (``spaceflight run X |
+    head``): the command still finishes and writes its files."""
+
+    def __init__(self, stream: Any) -> None:
+        self._stream = stream
+
+    def _silence(self) -> None:
+        import os
+
+        with contextlib.suppress(OSError, ValueError):
+            os.dup2(os.open(os.devnull, os.O_WRONLY), self._stream.fileno())
+
+    def write(self, text: str) -> int:
+        try:
+            return self._stream.write(text)
+        except BrokenPipeError:
+            self._silence()
+            return len(text)
+
+    def flush(self) -> None:
+        try:
+            self._stream.flush()
+        except BrokenPipeError:
+            self._silence()
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._stream, name)
+
+
 def _console(stderr: bool = False) -> Any:
     from rich.console import Console
 
-    return Console(stderr=stderr, highlight=False)
+    stream = sys.stderr if stderr else sys.stdout
+    return Console(file=_PipeSafe(stream), highlight=False)
 
 
 def error(message: str) -> None:
