@@ -284,3 +284,20 @@ def test_files_no_run_wrote_are_never_removed(tmp_path: Path) -> None:
     assert (out / "runs.csv").read_text() == "mine\n"  # not in the way: untouched
     assert read_summary(out)["case"] == "here"
     assert sorted(p.name for p in (out / "plots").iterdir()) == ["altitude.png", "speed.png"]
+
+
+def test_a_full_disk_before_anything_is_written_is_a_failure_not_a_usage_error(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    real_mkdir = Path.mkdir
+
+    def full(self, *args, **kwargs):
+        if self.name.startswith(".spaceflight-staging-"):
+            raise OSError(errno.ENOSPC, "No space left on device")
+        return real_mkdir(self, *args, **kwargs)
+
+    monkeypatch.setattr(Path, "mkdir", full)
+    with pytest.raises(OutputError, match="No space left on device") as info:
+        OutputFolder(tmp_path / "out").__enter__()
+    assert info.value.usage is False
+    assert not (tmp_path / "out" / LOCK_FILE).exists()

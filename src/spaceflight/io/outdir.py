@@ -67,6 +67,8 @@ def _usage_error(path: str, error: OSError) -> OutputError:
         return OutputError(path, f"not writable ({_describe(error)}); choose another folder")
     if error.errno in (errno.ENOTDIR, errno.EEXIST):
         return OutputError(path, "a part of the path is a file, not a folder")
+    if error.errno in (errno.ENOSPC, errno.EDQUOT):
+        return OutputError(path, f"cannot be used: {_describe(error)}", usage=False)
     return OutputError(path, f"cannot be used: {_describe(error)}")
 
 
