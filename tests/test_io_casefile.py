@@ -480,3 +480,28 @@ def test_bounds_take_the_units_of_the_keys_they_bound() -> None:
     assert paths == ["targeting.lower[0]", "targeting.lower[1]"]
     assert "missing unit" in info.value.issues[0].expected
     assert "m" in info.value.issues[1].expected
+
+
+def test_bounds_inside_a_union_member_and_an_array_of_tables() -> None:
+    class Plain(CaseModel):
+        type: Literal["plain"] = "plain"
+
+    class WithBounds(CaseModel):
+        type: Literal["bounded"] = "bounded"
+        free: list[str] = []
+        lower: Annotated[list[float], UnitsOf("free")] = []
+
+    class Multi(CaseModel):
+        kind: Literal["toy"] = "toy"
+        name: str
+        guidance: Guidance
+        steps: list[Annotated[Plain | WithBounds, Field(discriminator="type")]] = []
+
+    raw = {
+        "name": "m",
+        "guidance": {"bank": {"type": "constant", "value": "1 deg"}},
+        "steps": [{"type": "plain"},
+                  {"type": "bounded", "free": ["guidance.bank.value"], "lower": ["30 deg"]}],
+    }
+    case = validate_case(Multi, raw, "m.toml")
+    assert case.steps[1].lower == pytest.approx([math.radians(30.0)], rel=1e-15)

@@ -130,21 +130,13 @@ def convert_units_of(
         value = raw[key]
         marker = _marker(list(info.metadata), info.annotation)
         if marker is None:
-            for member in _members(info.annotation):
-                if isinstance(member, type) and issubclass(member, BaseModel):
-                    if isinstance(value, Mapping):
-                        out[key], found = convert_units_of(member, value, root, (*path, key))
-                        issues += found
-                    elif isinstance(value, list):
-                        converted = []
-                        for i, item in enumerate(value):
-                            if isinstance(item, Mapping):
-                                item, found = convert_units_of(member, item, root,
-                                                               (*path, key, i))
-                                issues += found
-                            converted.append(item)
-                        out[key] = converted
-                    break
+            models = [
+                m for m in _members(info.annotation)
+                if isinstance(m, type) and issubclass(m, BaseModel)
+            ]
+            if models:
+                out[key], found = _convert_nested(models, value, root, (*path, key))
+                issues += found
             continue
         names = raw.get(marker.sibling)
         if not isinstance(value, list) or not isinstance(names, list):
@@ -164,6 +156,35 @@ def convert_units_of(
                 converted.append(item)
         out[key] = converted + list(value[len(converted):])
     return out, issues
+
+
+def _convert_nested(
+    models: list[type[BaseModel]], value: Any, root: type[BaseModel],
+    path: tuple[str | int, ...],
+) -> tuple[Any, list[CaseIssue]]:
+    """:func:`convert_units_of` on a sub-table, or on each table of an array of them,
+    each against the union member it is meant for."""
+    if isinstance(value, Mapping):
+        return convert_units_of(_best_fit(models, value), value, root, path)
+    if not isinstance(value, list):
+        return value, []
+    converted, issues = [], []
+    for i, item in enumerate(value):
+        if isinstance(item, Mapping):
+            item, found = convert_units_of(_best_fit(models, item), item, root, (*path, i))
+            issues += found
+        converted.append(item)
+    return converted, issues
+
+
+def _best_fit(models: list[type[BaseModel]], table: Mapping[str, Any]) -> type[BaseModel]:
+    """The union member a raw table is meant for: the first whose keys hold all of the
+    table's keys (the first member when none does)."""
+    for model in models:
+        allowed = {info.alias or name for name, info in model.model_fields.items()}
+        if set(table) <= allowed:
+            return model
+    return models[0]
 
 
 def _bare(value: Any, where: str) -> float:
