@@ -132,3 +132,6 @@ def test_monte_carlo_table(mc) -> None:
 def test_monte_carlo_rejects_bad_input() -> None:
     with pytest.raises(ValueError, match="runs"):
         monte_carlo(load_case("hermes-aoa-bank"), runs=0, dispersions=Dispersions())
+    # a multi-phase case is refused rather than batched over its first phase only
+    with pytest.raises(ValueError, match="phases"):
+        monte_carlo(load_case("two-stage-sounding-rocket"), runs=2)

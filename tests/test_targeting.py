@@ -61,3 +61,8 @@ def test_targeting_rejects_unknown_free_parameter() -> None:
     d["targeting"] = {"free": ["aoa_node_9"]}
     with pytest.raises(ValueError, match=r"angle_of_attack\[9\]"):
         target_case(PointMassCase.model_validate(d))
+
+
+def test_targeting_refuses_a_multi_phase_case() -> None:
+    with pytest.raises(ValueError, match="phases"):
+        target_case(load_case("two-stage-sounding-rocket"))

@@ -81,6 +81,11 @@ def monte_carlo(
     """
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs}")
+    if case.phases:
+        raise ValueError(
+            f"case {case.name!r} has {len(case.phases)} phases: monte_carlo runs single-phase "
+            "cases only (multi-phase batches come with the dispersion issue)"
+        )
     system = build_system(case)
     fns = system.functions
     x0 = initial_state(case, system.model).state_vector(case.simulation.formulation)

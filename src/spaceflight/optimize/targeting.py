@@ -180,6 +180,11 @@ def target_case(
         if spec is not None
         else ["guidance.bank.start_value", "guidance.bank.end_value"]
     )
+    if case.phases:
+        raise ValueError(
+            f"case {case.name!r} has {len(case.phases)} phases: targeting adjusts single-phase "
+            "cases only (multi-phase problems are the optimal-control layer's)"
+        )
     if case.events.target_altitude is None or case.events.target_mach is None:
         raise ValueError("targeting needs events.target_altitude and events.target_mach")
     base = _with_parameters(case, {})
