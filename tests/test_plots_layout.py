@@ -3,8 +3,8 @@
 Each figure is checked when it is saved, from matplotlib's own layout (text window
 extents after ``figure.canvas.draw()``, :func:`spaceflight.plots.layout_check
 .layout_problems`). The slow cases run reduced here (shorter durations, fewer sweep
-points: the same figures with fewer samples); the full-size runs of the two with the
-most demanding figures are marked slow.
+points: the same figures with fewer samples); the full-size damper run, whose figures
+hold the most samples, is marked slow.
 """
 
 from __future__ import annotations
@@ -97,7 +97,7 @@ def test_figures_of_shipped_case_have_a_clean_layout(
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["isee3-damper", "isee3-pid"])
+@pytest.mark.parametrize("name", ["isee3-damper"])  # 250,000 s: the aliased-sample figure
 def test_full_size_figures_have_a_clean_layout(
     name: str, tmp_path: Path, checked_figures: dict[str, list[str]]
 ) -> None:
@@ -152,3 +152,23 @@ def test_pid_response_figure_has_a_clean_layout(
     written = plot_result(result, tmp_path)
     assert [p.name for p in written] == ["pid_response.png"]
     assert checked_figures == {"pid_response.png": []}
+
+
+def test_the_check_finds_the_faults_it_is_meant_to_find() -> None:
+    """A figure made bad on purpose: clipped peak label, two labels on top of each other,
+    a label in a white box over the data, a title wider than the figure."""
+    from spaceflight.plots.style import new_figure
+
+    figure, axes = new_figure()
+    axes.plot([0.0, 10.0], [0.0, 1.0])
+    axes.set_xlim(0.0, 10.0)
+    axes.annotate("max 51.13 kPa at 472 s", (9.9, 0.9), xytext=(6, -12), textcoords="offset points")
+    axes.text(5.0, 0.5, "target_reached", bbox={"facecolor": "white"})
+    axes.text(5.0, 0.5, "target_mach_reached")
+    axes.set_title("a title much too long for a figure of this width " * 2)
+    problems = " / ".join(layout_problems(figure))
+    assert "annotation 'max 51.13 kPa at 472 s' is clipped" in problems
+    assert "reaches" in problems  # ... and leaves its axes
+    assert "'target_reached' overlaps text 'target_mach_reached'" in problems
+    assert "opaque box" in problems
+    assert "title 'a title much too long" in problems

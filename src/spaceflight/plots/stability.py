@@ -71,8 +71,8 @@ def plot_attitude_stability(result: Result, out_dir: Path) -> list[Path]:
             ax.pcolormesh(
                 chart.x, chart.y, chart.region, cmap=colors, vmin=-0.5, vmax=1.5, shading="nearest"
             )
-            ax.set_xlabel(r"inertia ratio $I = I_3/I_1$")
-            ax.set_ylabel(r"spin ratio $r = \eta/\Omega$")
+            ax.set_xlabel(r"Inertia ratio $I = I_3/I_1$")
+            ax.set_ylabel(r"Spin ratio $r = \eta/\Omega$")
             ax.axhline(0.0, color="0.3", linewidth=0.6)
             ax.axvline(1.0, color="0.3", linewidth=0.6)
             title = f"Axisymmetric spinner at L1, k = {chart.k:.3f}: stable shaded"
