@@ -281,11 +281,28 @@ def test_body_at_rest_at_geostationary_radius_stays_put_cartesian() -> None:
     assert np.linalg.norm(run.states[:, 3:6], axis=1).max() < 1e-6
 
 
+def _spherical_at_rest() -> PointMassCase:
+    """The geostationary rest case in the spherical form, built past the schema (which
+    refuses a spherical start at rest) to exercise the engine's own guard."""
+    case, _ = _geostationary_case("cartesian")
+    simulation = case.simulation.model_copy(update={"formulation": "spherical"})
+    return case.model_copy(update={"simulation": simulation})
+
+
+def test_spherical_start_at_rest_is_a_case_error() -> None:
+    """A spherical state at rest has no flight-path angle or heading: the case is refused
+    at ``initial.speed`` before any run."""
+    case, _ = _geostationary_case("cartesian")
+    data = case.model_dump()
+    data["simulation"]["formulation"] = "spherical"
+    with pytest.raises(ValueError, match="initial.speed"):
+        PointMassCase.model_validate(data)
+
+
 def test_spherical_state_at_zero_speed_fails_with_a_clear_message() -> None:
     """The spherical equations divide by V: at rest they must stop with a message that
     names the cause (speed / singular state), never produce NaN."""
-    case, _ = _geostationary_case("spherical")
-    _, run = _fly_inert(case)
+    _, run = _fly_inert(_spherical_at_rest())
     assert run.failure is not None
     assert np.all(np.isfinite(run.states))
     assert "speed" in run.failure or "singular" in run.failure, run.failure
@@ -293,8 +310,7 @@ def test_spherical_state_at_zero_speed_fails_with_a_clear_message() -> None:
 
 def test_spherical_state_at_zero_speed_stops_without_nan() -> None:
     """Weaker, already true: the run at zero speed stops as a failure without NaN."""
-    case, _ = _geostationary_case("spherical")
-    _, run = _fly_inert(case)
+    _, run = _fly_inert(_spherical_at_rest())
     assert run.failure is not None and run.failure.startswith("t = ")
     assert np.all(np.isfinite(run.states))
 

@@ -26,6 +26,7 @@ from spaceflight.mission.quantity import (
     Speed,
     Time,
     Unit,
+    UnitsOf,
 )
 from spaceflight.mission.vehicle_spec import HeatingSpec, VehicleSpec  # noqa: F401 (re-export)
 
@@ -76,9 +77,9 @@ class OrbitInitial(CaseModel):
     argument_of_periapsis: Angle
     true_anomaly: Angle
     deorbit_periapsis_altitude: Length | None = None
-    interface_altitude: Length = 120e3
+    interface_altitude: Annotated[Length, Field(gt=0.0)] = 120e3
     allow_subsurface_periapsis: bool = False
-    start_altitude: Length | None = None
+    start_altitude: Annotated[Length, Field(gt=0.0)] | None = None
 
 
 class SphericalInitial(CaseModel):
@@ -277,6 +278,14 @@ TARGETING_ALIASES: dict[str, str] = {
 }
 
 
+def targeting_key(name: str) -> str:
+    """The key path a ``targeting.free`` entry stands for (short aliases expanded)."""
+    node = re.fullmatch(r"aoa_node_(\d+)", name)
+    if node:
+        return f"guidance.angle_of_attack.angle_of_attack[{node.group(1)}]"
+    return TARGETING_ALIASES.get(name, name)
+
+
 class TargetingSpec(CaseModel):
     """What ``spaceflight target`` may adjust and what it must meet.
 
@@ -286,23 +295,21 @@ class TargetingSpec(CaseModel):
     ``guidance.angle_of_attack.angle_of_attack[i]`` (the i-th table value, [rad]), or
     any other parameter a law of the case declares. The short names ``bank_start``,
     ``bank_end``, ``aoa_offset``, ``aoa_scale`` and ``aoa_node_<i>`` are accepted for
-    them. ``lower`` and ``upper`` give bounds per free parameter in SI (radians for
-    angles); by default each parameter's declared bounds apply.
+    them. ``lower`` and ``upper`` give bounds per free parameter, each in the unit of its
+    key (``"70 deg"``, a bare number for a dimensionless one); by default each
+    parameter's declared bounds apply.
     """
 
     free: list[str] = ["guidance.bank.start_value", "guidance.bank.end_value"]
-    lower: list[float] | None = None
-    upper: list[float] | None = None
+    lower: Annotated[list[float], UnitsOf("free", targeting_key)] | None = None
+    upper: Annotated[list[float], UnitsOf("free", targeting_key)] | None = None
 
     @field_validator("free")
     @classmethod
     def _key_paths(cls, free: list[str]) -> list[str]:
         out = []
         for name in free:
-            node = re.fullmatch(r"aoa_node_(\d+)", name)
-            if node:
-                name = f"guidance.angle_of_attack.angle_of_attack[{node.group(1)}]"
-            name = TARGETING_ALIASES.get(name, name)
+            name = targeting_key(name)
             if not re.fullmatch(r"[a-z_]+(\.[a-z_]+)+(\[\d+\])?", name):
                 raise ValueError(
                     f"free parameter {name!r}: give a key path such as "
@@ -321,9 +328,9 @@ class TargetingSpec(CaseModel):
                     bound, f"{len(values)} values for {len(self.free)} free parameters", values
                 )
         if self.lower is not None and self.upper is not None:
-            for name, lo, hi in zip(self.free, self.lower, self.upper, strict=True):
+            for i, (name, lo, hi) in enumerate(zip(self.free, self.lower, self.upper, strict=True)):
                 if lo > hi:
-                    raise FieldError("lower", f"lower bound {lo} above upper {hi} for {name}", lo)
+                    raise FieldError(f"upper[{i}]", f"must not be below lower[{i}] for {name}", hi)
         return self
 
 
@@ -401,6 +408,15 @@ class PointMassCase(CaseModel):
     @model_validator(mode="after")
     def _start_above_impact(self) -> PointMassCase:
         start = self.initial
+        if (
+            isinstance(start, SphericalInitial)
+            and self.simulation.formulation == "spherical"
+            and not start.speed > 0.0
+        ):
+            raise ValueError(
+                "initial.speed must be > 0 m/s with simulation.formulation = 'spherical' (its "
+                "flight-path angle and heading are undefined at rest); use 'cartesian'"
+            )
         if isinstance(start, SphericalInitial) and start.altitude <= self.events.impact_altitude:
             raise ValueError(
                 f"initial.altitude ({start.altitude:g} m) must be above "
