@@ -159,7 +159,7 @@ def plot_angle_history(result: Result, path: Path) -> Path:
     axes[0].set_ylabel(r"Nutation $\theta$ [deg]")
     if draw_euler:
         _euler_panels(axes[1], axes[2], tr, x)
-        what = "3-1-3 angles"
+        title = f"{result.case_name}: 3-1-3 angles of the body B\nrelative to the {FRAME_R}"
     else:
         spin_rpm = omega[:, 2] * 60.0 / (2.0 * np.pi)
         axes[1].plot(x, spin_rpm, color=SECOND_COLOR)
@@ -174,7 +174,10 @@ def plot_angle_history(result: Result, path: Path) -> Path:
                 color=THIRD_COLOR,
             )
             axes[2].set_ylabel(r"Damper $\xi$ [m]")
-        what = "nutation and spin rate"
+        title = (
+            f"{result.case_name}: nutation and spin rate of the body B\n"
+            r"$\theta$ relative to the " + FRAME_R + r", $\omega_z$ to inertial space"
+        )
         if has_euler:
             step = float(np.median(np.diff(time_s))) if time_s.size > 1 else 0.0
             add_footnote(
@@ -184,9 +187,7 @@ def plot_angle_history(result: Result, path: Path) -> Path:
                 + ("; damper samples not joined." if has_damper else "."),
             )
     axes[-1].set_xlabel(xlabel)
-    figure.suptitle(
-        f"{result.case_name}: {what} of the body B\nrelative to the {FRAME_R}", fontsize=11.0
-    )
+    figure.suptitle(title, fontsize=11.0)
     reserve_top(figure, SUPTITLE_ROOM_PT)
     return save_figure(figure, path)
 
