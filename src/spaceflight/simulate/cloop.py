@@ -35,8 +35,8 @@ from spaceflight.simulate.loop import (
     raw_from_state,
 )
 
-FLAGS = ("-O2",)
-_NAMES = ("step", "carry", "events", "single", "outputs")
+FLAGS = ("-O3",)
+_NAMES = ("step", "step_y", "carry", "events", "single", "outputs")
 _I64 = np.ctypeslib.ndpointer(np.int64, flags="C_CONTIGUOUS")
 _F64 = np.ctypeslib.ndpointer(np.float64, flags="C_CONTIGUOUS")
 
@@ -55,8 +55,9 @@ def build_library(functions: dict[str, ca.Function | None]) -> Path | None:
     Parameters
     ----------
     functions : dict
-        ``step``, ``carry`` (None when the method carries no state), ``events``,
-        ``single`` and ``outputs``.
+        ``step``, ``step_y``, ``carry`` (None when the method carries no state),
+        ``events``, ``single`` and ``outputs``
+        (:func:`spaceflight.simulate.engine.method_functions`).
 
     Returns
     -------

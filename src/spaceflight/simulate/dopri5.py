@@ -86,7 +86,10 @@ def carry_function(f: ca.Function) -> ca.Function:
 
 
 def step_function(
-    f: ca.Function, settings: IntegratorSettings, events: ca.Function | None = None
+    f: ca.Function,
+    settings: IntegratorSettings,
+    events: ca.Function | None = None,
+    outputs: ca.Function | None = None,
 ) -> ca.Function:
     """One adaptive dopri5 step with first-same-as-last and the PI controller.
 
@@ -100,6 +103,9 @@ def step_function(
         ``events(t, x, p) -> e``: when given, the step also returns the event values at
         its end point, sharing every common subexpression with the last stage
         (``casadi.cse``), so that watching the events costs almost nothing.
+    outputs : casadi.Function, optional
+        ``outputs(t, x, p) -> y`` (with ``events``): the outputs at the end point as a
+        fourth output, shared the same way (running maxima in batches).
 
     Returns
     -------
@@ -152,8 +158,9 @@ def step_function(
     err_new = ca.if_else(accepted, ca.fmax(err_safe, ERR_PREV_FLOOR), err_prev)
     z_next = ca.vertcat(t_new, h_next, x_new, k_new, err_new, ca.logic_not(accepted))
     record = ca.vertcat(t_new, x_new, accepted, h)
-    outputs, names = [ca.densify(z_next), ca.densify(record)], ["z_next", "record"]
-    if events is not None:
-        outputs = ca.cse(outputs + [ca.densify(events(t + h, x5, p))])
-        names.append("e_next")
-    return ca.Function("step", [z, p, t_end, tol], outputs, ["z", "p", "t_end", "tol"], names)
+    results, names = [ca.densify(z_next), ca.densify(record)], ["z_next", "record"]
+    extra = [fn for fn in (events, outputs) if fn is not None]
+    if extra:
+        results = ca.cse(results + [ca.densify(fn(t + h, x5, p)) for fn in extra])
+        names += ["e_next", "y_next"][: len(extra)]
+    return ca.Function("step", [z, p, t_end, tol], results, ["z", "p", "t_end", "tol"], names)

@@ -9,7 +9,8 @@ refinement of selected ones. Its semantics are those of the Python loop in
 :mod:`spaceflight.simulate.pyloop`, which runs the same Functions where no C compiler
 exists; the two are line-by-line transcriptions of each other.
 
-The generated functions it calls are ``sfl_step``, ``sfl_carry`` (when the method carries
+The generated functions it calls are ``sfl_step``, ``sfl_step_y`` (the step with the
+outputs, when they are tracked), ``sfl_carry`` (when the method carries
 state), ``sfl_events``, ``sfl_single`` and ``sfl_outputs``.
 """
 
@@ -58,7 +59,7 @@ typedef struct {
   const double *arm; /* NaN: armed from the start */
   /* work */
   const casadi_real **arg; casadi_real **res; casadi_int *iw; casadi_real *w;
-  double *z, *zn, *rec, *en, *xb, *eb, *xe, *yb, *xl, *tol;
+  double *z, *zn, *rec, *en, *xb, *eb, *xe, *yb, *yn, *xl, *tol;
 } ctx_t;
 
 /* the loop state: one flat array so that a paused run resumes where it stopped */
@@ -184,7 +185,8 @@ static void pt_set(const ctx_t* c, double* dst, double t, const double* x, const
 }
 
 /* a point of the accepted history: stored, and its outputs enter the peaks */
-static void add_point(ctx_t* c, st_t* s, out_t* o, double t, const double* x, const double* p) {
+static void add_point(ctx_t* c, st_t* s, out_t* o, double t, const double* x, const double* p,
+                      const double* y) {
   if (o->cap_hist > 0) {
     o->ht[o->n_hist] = t;
     memcpy(o->hx + o->n_hist * c->nx, x, sizeof(double) * c->nx);
@@ -192,7 +194,8 @@ static void add_point(ctx_t* c, st_t* s, out_t* o, double t, const double* x, co
     o->n_hist++;
   }
   if (c->ny == 0) return;
-  out_at(c, t, x, p, c->yb);
+  if (y) memcpy(c->yb, y, sizeof(double) * c->ny);
+  else out_at(c, t, x, p, c->yb);
   int first = s->cnt[C_STARTED] < 1.5; /* the initial point */
   int pt = 1 + c->nx + c->np;
   for (int r = 0; r < c->nref; ++r) {
@@ -238,7 +241,7 @@ static void start(ctx_t* c, st_t* s, out_t* o) {
   if (c->ns > 0) carry(c, *s->t, s->x, s->p, s->s);
   ev_at(c, *s->t, s->x, s->p, s->e);
   for (int j = 0; j < c->ne; ++j) s->armed[j] = isnan(c->arm[j]) ? 1.0 : 0.0;
-  add_point(c, s, o, *s->t, s->x, s->p);
+  add_point(c, s, o, *s->t, s->x, s->p, 0);
   if (!finite_all(s->x, c->nx)) { fail(s, F_INITIAL, *s->t, 0.0, -1); return; }
   for (int j = 0; j < c->ne; ++j) {
     if (c->act[j] == A_FAILURE && !(s->e[j] > 0.0)) {
@@ -266,7 +269,13 @@ static void advance(ctx_t* c, st_t* s, out_t* o) {
     c->z[0] = t; c->z[1] = *s->h;
     memcpy(c->z + 2, s->x, sizeof(double) * nx);
     if (ns > 0) memcpy(c->z + 2 + nx, s->s, sizeof(double) * ns);
-    call4(c, sfl_step, c->z, s->p, &c->t_max, c->tol, c->zn, c->rec, c->en);
+    if (c->ny > 0) { /* the step with the outputs at its end point */
+      c->arg[0] = c->z; c->arg[1] = s->p; c->arg[2] = &c->t_max; c->arg[3] = c->tol;
+      c->res[0] = c->zn; c->res[1] = c->rec; c->res[2] = c->en; c->res[3] = c->yn;
+      sfl_step_y(c->arg, c->res, c->iw, c->w, 0);
+    } else {
+      call4(c, sfl_step, c->z, s->p, &c->t_max, c->tol, c->zn, c->rec, c->en);
+    }
     s->cnt[C_ATT] += 1.0; ++calls;
     int acc = c->rec[1 + nx] > 0.5;
     double h_taken = c->rec[2 + nx];
@@ -301,7 +310,7 @@ static void advance(ctx_t* c, st_t* s, out_t* o) {
     if (hit_j >= 0) {
       int j = hit_j;
       double t_e = t + hit_h;
-      add_point(c, s, o, t_e, c->xl, s->p);
+      add_point(c, s, o, t_e, c->xl, s->p, 0);
       add_event(o, j, t_e);
       *s->t = t_e; memcpy(s->x, c->xl, sizeof(double) * nx);
       if (c->act[j] == A_STOP || c->act[j] == A_GOTO) {
@@ -312,7 +321,7 @@ static void advance(ctx_t* c, st_t* s, out_t* o) {
       if (c->act[j] == A_FLIP) {
         s->p[c->flip[j]] = -s->p[c->flip[j]];
         add_segment(c, s, o);
-        add_point(c, s, o, t_e, s->x, s->p); /* the flipped point starts the new segment */
+        add_point(c, s, o, t_e, s->x, s->p, 0); /* the flipped point starts the new segment */
       }
       *s->h = h_taken > 1e-6 ? h_taken : 1e-6;
       if (ns > 0) carry(c, t_e, s->x, s->p, s->s);
@@ -327,7 +336,7 @@ static void advance(ctx_t* c, st_t* s, out_t* o) {
     *s->h = c->zn[1];
     if (ns > 0) memcpy(s->s, c->zn + 2 + nx, sizeof(double) * ns);
     memcpy(s->e, c->en, sizeof(double) * ne);
-    add_point(c, s, o, t_new, x_new, s->p);
+    add_point(c, s, o, t_new, x_new, s->p, c->yn);
     s->cnt[C_STREAK] = h_taken < c->min_step ? s->cnt[C_STREAK] + 1.0 : 0.0;
     if (s->cnt[C_STREAK] >= c->streak_max) { fail(s, F_MINSTEP, t_new, 0.0, -1); break; }
     if (t_new >= c->t_max - 1e-12) {
@@ -396,6 +405,7 @@ static int ctx_init(ctx_t* c, const long long* ci, const double* cd) {
 #define SFL_WORK(f) f(&a, &r, &i, &w); \
   if (a > na) na = a; if (r > nr) nr = r; if (i > niw) niw = i; if (w > nw) nw = w;
   SFL_WORK(sfl_step_work)
+  SFL_WORK(sfl_step_y_work)
   SFL_WORK(sfl_events_work)
   SFL_WORK(sfl_single_work)
   SFL_WORK(sfl_outputs_work)
@@ -403,18 +413,18 @@ static int ctx_init(ctx_t* c, const long long* ci, const double* cd) {
   SFL_WORK(sfl_carry_work)
 #endif
   if (na < 4) na = 4;
-  if (nr < 3) nr = 3;
+  if (nr < 4) nr = 4;
   int nx = c->nx, ne = c->ne > 0 ? c->ne : 1, ny = c->ny > 0 ? c->ny : 1;
   c->arg = (const casadi_real**)malloc(sizeof(void*) * na);
   c->res = (casadi_real**)malloc(sizeof(void*) * nr);
   c->iw = (casadi_int*)malloc(sizeof(casadi_int) * (niw + 1));
-  long long nd = nw + 1 + 2 * (2 + nx + c->ns) + (3 + nx) + 2 * ne + 4 * nx + ny + 2;
+  long long nd = nw + 1 + 2 * (2 + nx + c->ns) + (3 + nx) + 2 * ne + 4 * nx + 2 * ny + 2;
   c->w = (casadi_real*)malloc(sizeof(double) * nd);
   if (!c->arg || !c->res || !c->iw || !c->w) return -1;
   double* q = c->w + nw + 1;
   c->z = q; q += 2 + nx + c->ns; c->zn = q; q += 2 + nx + c->ns; c->rec = q; q += 3 + nx;
   c->en = q; q += ne; c->eb = q; q += ne; c->xb = q; q += nx; c->xe = q; q += nx;
-  c->xl = q; q += nx; q += nx; c->yb = q; q += ny; c->tol = q;
+  c->xl = q; q += nx; q += nx; c->yb = q; q += ny; c->yn = q; q += ny; c->tol = q;
   c->tol[0] = c->rtol; c->tol[1] = c->atol;
   return 0;
 }

@@ -61,6 +61,8 @@ class Integration:
     ``times`` (n,), ``states`` (n, nx) and ``segment`` (n,) give every accepted point;
     ``parameters[k]`` is the parameter vector in force on segment k (a ``flip`` event
     starts a new segment). ``failure`` is None or "t = ... s: cause".
+    ``steps_rejected`` and ``steps_attempted`` count the step attempts (accepted and
+    rejected) the loop made.
     """
 
     times: np.ndarray
@@ -102,8 +104,9 @@ _CHUNK = 64
 
 def method_functions(system: OdeSystem, settings: IntegratorSettings) -> dict:
     """The Functions the loop calls: ``step`` (with the events at its end point as a
-    third output), ``carry`` (None when the method carries no state), ``events``,
-    ``single`` and ``outputs``.
+    third output), ``step_y`` (and the outputs as a fourth, for runs that track output
+    maxima), ``carry`` (None when the method carries no state), ``events``, ``single``
+    and ``outputs``.
 
     dopri5 is the first-same-as-last step with the PI controller
     (:mod:`spaceflight.simulate.dopri5`); other methods take their step from
@@ -112,11 +115,15 @@ def method_functions(system: OdeSystem, settings: IntegratorSettings) -> dict:
     """
     if settings.method == "dopri5":
         step = dopri5.step_function(system.rhs, settings, system.events)
+        step_y = dopri5.step_function(system.rhs, settings, system.events, system.outputs)
         carry = dopri5.carry_function(system.rhs)
     else:
-        step, carry = _with_events(step_function(system.rhs, settings), system.events), None
+        plain = step_function(system.rhs, settings)
+        step, carry = _with_events(plain, system.events), None
+        step_y = _with_events(plain, system.events, system.outputs)
     return {
         "step": step,
+        "step_y": step_y,
         "carry": carry,
         "events": system.events,
         "single": single_step_function(
@@ -126,16 +133,20 @@ def method_functions(system: OdeSystem, settings: IntegratorSettings) -> dict:
     }
 
 
-def _with_events(step: ca.Function, events: ca.Function) -> ca.Function:
-    """``step`` with a third output: the events at the record's time and state."""
+def _with_events(
+    step: ca.Function, events: ca.Function, outputs: ca.Function | None = None
+) -> ca.Function:
+    """``step`` with the events (and the outputs) at the record's time and state as
+    further outputs."""
     sym = ca.SX if step.is_a("SXFunction") else ca.MX
     args = [sym.sym(step.name_in(i), step.sparsity_in(i)) for i in range(step.n_in())]
     z_next, record = step.call(args)
     nx = events.size1_in(1)
-    e_next = ca.densify(events(record[0], record[1 : 1 + nx], args[1]))
+    extra = [fn for fn in (events, outputs) if fn is not None]
+    values = [ca.densify(fn(record[0], record[1 : 1 + nx], args[1])) for fn in extra]
     return ca.Function(
-        "step", args, [ca.densify(z_next), ca.densify(record), e_next],
-        step.name_in(), [*step.name_out(), "e_next"],
+        "step", args, [ca.densify(z_next), ca.densify(record), *values],
+        step.name_in(), [*step.name_out(), *["e_next", "y_next"][: len(extra)]],
     )
 
 
