@@ -105,7 +105,7 @@ def test_small_damper_orientation_sweep():
 
 
 def test_case_validation_errors():
-    with pytest.raises(ValueError, match="needs"):
+    with pytest.raises(ValueError, match="required by mode"):
         AttitudeCase(name="x", mode="spin-sweep", simulation=SIM)
     with pytest.raises(ValueError, match="whole number"):
         simulate_attitude_case(

@@ -5,7 +5,6 @@ import math
 import numpy as np
 import pytest
 
-from spaceflight.dynamics.damper import damper_function, damper_outputs_function
 from spaceflight.mission.attitude import (
     AttitudeCase,
     DamperSection,
@@ -13,17 +12,12 @@ from spaceflight.mission.attitude import (
     InitialSection,
     SimulationSection,
 )
-from spaceflight.simulate.attitude import (
-    damper_parameters,
-    initial_damper_state,
-    propagate,
-    simulate_attitude_case,
-)
+from spaceflight.simulate.attitude import run_built, simulate_attitude_case
 
 RPM = 2 * math.pi / 60
 
 
-def _case(damping=150.0, duration=3000.0):
+def _case(damping=150.0, duration=3000.0, step=0.01):
     return AttitudeCase(
         name="damper",
         environment=EnvironmentSection(
@@ -33,17 +27,24 @@ def _case(damping=150.0, duration=3000.0):
             euler_313=[0.0, math.radians(1.0), 0.0], spin_rate=20 * RPM, spin_reference="momentum"
         ),
         damper=DamperSection(damping=damping),
-        simulation=SimulationSection(duration=duration, output_interval=1.0, step=0.01),
+        simulation=SimulationSection(duration=duration, output_interval=1.0, step=step),
     )
+
+
+def _columns(run, names):
+    y = dict(zip(names, run.outputs.T, strict=True))
+    h_R = np.column_stack([y[f"angular_momentum_R_{a}_Nms"] for a in "xyz"])
+    return y["total_energy_J"], h_R
 
 
 @pytest.fixture(scope="module")
 def damped():
     case = _case()
-    p = damper_parameters(case)
-    run = propagate(damper_function(), initial_damper_state(case, p), p, 3000.0, 1.0, 0.01)
-    out = damper_outputs_function().map(len(run.times))(run.states.T, p)
-    return run, np.asarray(out[4]).ravel(), np.asarray(out[5]).T
+    from spaceflight.simulate.attitude_build import build_attitude
+
+    b = build_attitude(case)
+    run = run_built(case, b)
+    return (run, *_columns(run, b.loop.system.output_names))
 
 
 def test_energy_dissipates_monotonically(damped):
@@ -63,21 +64,13 @@ def test_total_angular_momentum_conserved_in_inertial_axes(damped):
 
 
 def test_undamped_conserves_energy():
-    # c = 0: kinetic + spring energy is an integral; 1e-9 relative over 1000 s
-    # (CVODES Adams, tol 1e-13; RK4 at 5 ms loses 1.5e-7 here, converging as h^5)
-    case = _case(damping=0.0)
-    p = damper_parameters(case)
-    run = propagate(
-        damper_function(),
-        initial_damper_state(case, p),
-        p,
-        1000.0,
-        1.0,
-        0.005,
-        integrator="cvodes",
-        tolerance=1e-13,
-    )
-    energy = np.asarray(damper_outputs_function().map(len(run.times))(run.states.T, p)[4]).ravel()
+    # c = 0: kinetic + spring energy is an integral; 1e-9 relative over 1000 s (RK4 at
+    # 5 ms loses 1.5e-7 here, its error falling as h^4: at 1 ms, 2.4e-10)
+    from spaceflight.simulate.attitude_build import build_attitude
+
+    case = _case(damping=0.0, duration=1000.0, step=0.001)
+    b = build_attitude(case)
+    energy, _ = _columns(run_built(case, b), b.loop.system.output_names)
     assert np.max(np.abs(energy / energy[0] - 1)) < 1e-9
 
 

@@ -4,8 +4,10 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from spaceflight.dynamics.attitude import PARAMETER_SLICES, rigid_body_function
+from spaceflight.dynamics.attitude import RigidBodyAttitude
 from spaceflight.dynamics.torques import gravity_gradient_torque_numeric
 from spaceflight.mission.attitude import (
     AttitudeCase,
@@ -14,12 +16,14 @@ from spaceflight.mission.attitude import (
     SimulationSection,
     SpacecraftSection,
 )
-from spaceflight.simulate.attitude import propagate, rigid_body_parameters, simulate_attitude_case
+from spaceflight.simulate.attitude import run_built, simulate_attitude_case
+from spaceflight.simulate.attitude_build import build_attitude, rigid_body_parameters
+from spaceflight.simulate.attitude_integrators import integrator_settings, propagate
 
 RPM = 2 * math.pi / 60
 
 
-def _torque_free_case(integrator="rk4", **initial):
+def _torque_free_case(integrator="rk4", duration=9000.0, tolerance=1e-13, **initial):
     return AttitudeCase(
         name="torque-free",
         environment=EnvironmentSection(
@@ -27,11 +31,11 @@ def _torque_free_case(integrator="rk4", **initial):
         ),
         initial=InitialSection(**initial),
         simulation=SimulationSection(
-            duration=9000.0,
+            duration=duration,
             output_interval=10.0,
             step=0.005,
             integrator=integrator,
-            tolerance=1e-13,
+            tolerance=tolerance,
         ),
     )
 
@@ -44,16 +48,19 @@ def torque_free_run():
 
 
 @pytest.fixture(scope="module")
-def torque_free_cvodes_run():
-    # CVODES (Adams, tol 1e-13) does not renormalise the quaternion
-    case = _torque_free_case("cvodes", omega_BI_B=[0.05, -0.03, 20 * RPM])
+def torque_free_adaptive_run():
+    # the engine's adaptive Dormand-Prince 5(4) at 1e-12 (the "cvodes" reference setting)
+    case = _torque_free_case(
+        "cvodes", duration=900.0, tolerance=1e-12, omega_BI_B=[0.05, -0.03, 20 * RPM]
+    )
     return simulate_attitude_case(case)
 
 
-@pytest.mark.parametrize("run", ["torque_free_run", "torque_free_cvodes_run"])
+@pytest.mark.parametrize("run", ["torque_free_run", "torque_free_adaptive_run"])
 def test_torque_free_conserves_energy_and_momentum(run, request):
-    # Hughes (1986) Sec. 4.1: T and |h| are integrals of torque-free motion; issue 3 §6:
-    # 1e-9 relative over 9000 s (RK4 h = 5 ms and CVODES Adams 1e-13)
+    # Hughes (1986) Sec. 4.1: T, |h| and h in inertial axes are integrals of torque-free
+    # motion; issue 3 §6: 1e-9 relative (RK4 h = 5 ms over 9000 s; dopri5 1e-12 over
+    # 900 s). Here R is inertial (rlp_rate = 0), so h_R is constant as a vector.
     tr = request.getfixturevalue(run).trajectory
     energy = tr["kinetic_energy_J"].to_numpy()
     momentum = tr["angular_momentum_Nms"].to_numpy()
@@ -61,12 +68,46 @@ def test_torque_free_conserves_energy_and_momentum(run, request):
     assert np.max(np.abs(momentum / momentum[0] - 1)) < 1e-9
 
 
-def test_quaternion_norm_preserved(torque_free_cvodes_run):
-    # the kinematics q_dot = Xi(q) w / 2 conserve |q| exactly (Markley & Crassidis 2014,
-    # Sec. 3.1); CVODES is not renormalised, so this checks the model, 1e-9 over 9000 s
-    tr = torque_free_cvodes_run.trajectory
-    norm = np.sqrt(tr["q1"] ** 2 + tr["q2"] ** 2 + tr["q3"] ** 2 + tr["q4"] ** 2)
+@pytest.mark.parametrize("gain", [0.0, 0.1])
+def test_quaternion_norm_preserved(gain):
+    # the kinematics q_dot = Xi(q) w / 2 conserve |q| exactly (q^T Xi(q) = 0, Hughes 1986
+    # eq. 2.5.27); nothing renormalises the state, so with the norm term off (k = 0) this
+    # checks the model and the integrator, and with it on (k = 0.1 /s) the attraction
+    # to the unit sphere: 1e-9 over 9000 s of a nutating body, RK4 h = 5 ms
+    case = _torque_free_case(omega_BI_B=[0.05, -0.03, 20 * RPM])
+    b = build_attitude(case)
+    p0 = b.loop.nominal_vector(rigid_body_parameters(case) | {"quaternion_norm_gain": gain})
+    sim = case.simulation
+    settings = integrator_settings("rk4", sim.step, sim.tolerance, sim.output_interval)
+    run = propagate(b.loop.system, b.x0, p0, sim.duration, sim.output_interval, settings)
+    q = b.loop.dynamics.state.split(run.states)
+    norm = np.sqrt(q["q1"] ** 2 + q["q2"] ** 2 + q["q3"] ** 2 + q["q4"] ** 2)
     assert np.max(np.abs(norm - 1)) < 1e-9
+
+
+@settings(max_examples=50, deadline=None)
+@given(
+    q=st.lists(st.floats(-1.2, 1.2), min_size=4, max_size=4).filter(
+        lambda v: 0.25 < sum(c * c for c in v) < 2.0
+    ),
+    omega=st.lists(st.floats(-3.0, 3.0), min_size=3, max_size=3),
+    gain=st.floats(0.0, 1.0),
+)
+def test_quaternion_norm_rate_property(q, omega, gain):
+    # d|q|^2/dt = 2 q . q_dot = 2 k (1 - |q|^2) |q|^2 for any q and omega: the rotation
+    # part never changes the norm (Baumgarte 1972 stabilisation, dynamics.attitude)
+    d = RigidBodyAttitude()
+    p = d.parameters.nominal
+    p[d.parameters.index("quaternion_norm_gain")] = gain
+    for name, value in zip(
+        ("inertia_B_xx", "inertia_B_yy", "inertia_B_zz"), (7e3, 7e3, 1.35e4), strict=True
+    ):
+        p[d.parameters.index(name)] = value
+    x = np.array([*q, *omega])
+    xdot = np.asarray(d.rhs_function()(0.0, x, np.zeros(3), p)).ravel()
+    qv, qdot = np.array(q), xdot[:4]
+    n2 = qv @ qv
+    assert 2 * qv @ qdot == pytest.approx(2 * gain * (1 - n2) * n2, abs=1e-12)
 
 
 def test_axisymmetric_torque_free_analytic_solution():
@@ -126,20 +167,43 @@ def test_solar_pressure_nonspinning_quadratic_growth():
     assert r.summary["final"]["nutation_angle_deg"] == pytest.approx(expected, rel=5e-3)
 
 
-def test_rk4_and_cvodes_agree():
-    case = AttitudeCase(
+def _agreement_case(integrator="rk4"):
+    return AttitudeCase(
         name="x",
-        initial=InitialSection(spin_rate=20 * RPM, omega_BI_B=[0.01, 0.0, 20 * RPM]),
-        simulation=SimulationSection(duration=100.0, output_interval=1.0),
+        initial=InitialSection(omega_BI_B=[0.01, 0.0, 20 * RPM]),
+        simulation=SimulationSection(
+            duration=100.0,
+            output_interval=1.0,
+            step=0.005,
+            integrator=integrator,
+            tolerance=1e-12,
+        ),
     )
-    p = rigid_body_parameters(case)
-    x0 = np.array([0, 0, 0, 1, 0.01, 0, 20 * RPM])
-    a = propagate(rigid_body_function(), x0, p, 100.0, 1.0, 0.005, "rk4")
-    b = propagate(rigid_body_function(), x0, p, 100.0, 1.0, 0.005, "cvodes", tolerance=1e-13)
+
+
+def test_rk4_and_adaptive_agree():
+    # fixed-step RK4 (5 ms) and the engine's dopri5 (1e-12) on the same closed loop
+    case = _agreement_case()
+    a = run_built(case)
+    b = run_built(_agreement_case("cvodes"))
     assert np.max(np.abs(a.states - b.states)) < 1e-8
-    assert p[PARAMETER_SLICES["rlp_rate"]][0] == pytest.approx(
-        2 * math.pi / 365.25 / 86400, rel=2e-4
-    )
+    rlp_rate = rigid_body_parameters(case)["rlp_rate"]
+    assert rlp_rate == pytest.approx(2 * math.pi / 365.25 / 86400, rel=2e-4)
+
+
+def test_accelerated_rk4_is_the_engine_run():
+    # the compiled RK4 run over output intervals and the engine's own loop take the same
+    # steps of the same Functions: equal to round-off accumulated over 20,000 steps (the
+    # engine lands on each interval end with a step that differs from h in its last bits):
+    # 1e-10 on unit quaternions and rad/s
+    case = _agreement_case()
+    b = build_attitude(case)
+    settings = integrator_settings("rk4", 0.005, 1e-12, 1.0)
+    fast = propagate(b.loop.system, b.x0, b.p0, 100.0, 1.0, settings, accelerate=True)
+    slow = propagate(b.loop.system, b.x0, b.p0, 100.0, 1.0, settings, accelerate=False)
+    assert fast.times == pytest.approx(slow.times, abs=1e-9)
+    assert np.max(np.abs(fast.states - slow.states)) < 1e-10
+    assert fast.events == slow.events == []
 
 
 def test_non_unit_quaternion_input_raises():

@@ -1,8 +1,9 @@
 """Parameter sweeps of the ISEE-3 attitude study (seed 002, Figs. 7-10 and 13).
 
 * :func:`spin_rate_sweep`: time for the spin axis to leave the ecliptic normal by a
-  threshold angle against spin rate (Fig. 7). The rigid-body runs are batched with
-  ``Function.map`` over the compiled RK4 propagator, in chunks spread over processes.
+  threshold angle against spin rate (Fig. 7). The rigid-body runs are engine runs of one
+  compiled closed loop (only the initial state and parameters change), in chunks spread
+  over processes.
 * :func:`pid_gain_sweep`: time to 1/10 amplitude and control effort over (kd, ki)
   (Figs. 8, 10) and the largest stable ki per kd by bisection on simulated runs,
   compared with the Routh bound ``kp kd / I`` (Fig. 9).
@@ -30,16 +31,19 @@ import numpy as np
 import pandas as pd
 from rich.progress import Progress
 
-from spaceflight.dynamics.attitude import rigid_body_function
 from spaceflight.mission.attitude import AttitudeCase
-from spaceflight.simulate.attitude import (
-    _grid,
+from spaceflight.simulate.attitude import simulate_attitude_case
+from spaceflight.simulate.attitude_build import (
+    build_attitude,
     initial_rigid_state,
-    nutation_angle,
     rigid_body_parameters,
-    simulate_attitude_case,
 )
-from spaceflight.simulate.attitude_integrators import rk4_propagator
+from spaceflight.simulate.attitude_integrators import (
+    integrator_settings,
+    output_grid,
+    propagate,
+)
+from spaceflight.simulate.engine import compile_system
 from spaceflight.simulate.result import Result, make_summary
 
 __all__ = [
@@ -97,39 +101,24 @@ def time_to_threshold(times: np.ndarray, angle: np.ndarray, threshold: float) ->
 
 
 def _spin_chunk(case: AttitudeCase, rates: Sequence[float]) -> list[tuple[float, float]]:
+    """Time to threshold [s] and largest nutation [rad] of each spin rate, on the engine."""
     sim = case.simulation
-    steps, n_samples = _grid(sim.duration, sim.output_interval, sim.step)
-    prop = rk4_propagator(rigid_body_function(), steps, n_samples)
-    batch = prop.map(len(rates))
-    x0s, ps = [], []
+    output_grid(sim.duration, sim.output_interval, sim.step)
+    settings = integrator_settings(sim.integrator, sim.step, sim.tolerance, sim.output_interval)
+    built = build_attitude(case, euler_events=False)  # the sweep reads the nutation only
+    system = built.loop.system
+    compiled = compile_system(system, settings)
+    column = system.output_names.index("nutation_angle_deg")
+    threshold = case.sweep.threshold_angle  # type: ignore[union-attr]
+    out = []
     for rate in rates:
         c = case.model_copy(update={"initial": case.initial.model_copy(update={"spin_rate": rate})})
-        ps.append(rigid_body_parameters(c))
-        x0s.append(initial_rigid_state(c))
-    x0 = np.array(x0s).T
-    p = np.array(ps).T
-    u = np.zeros((3, len(rates)))
-    states = np.asarray(batch(x0, u, p, np.full((1, len(rates)), sim.step)))
-    times = np.arange(n_samples + 1) * sim.output_interval
-    out = []
-    threshold = case.sweep.threshold_angle  # type: ignore[union-attr]
-    for k in range(len(rates)):
-        x = states[:, k * n_samples : (k + 1) * n_samples].T
-        x = np.vstack([x0[:, k], x])
-        angle = nutation_angle(_dcm_stack(x[:, 0:4]))
-        out.append((time_to_threshold(times, angle, threshold), float(angle.max())))
+        p0 = built.loop.nominal_vector(rigid_body_parameters(c))
+        x0 = built.loop.dynamics.state.pack(initial_rigid_state(c))
+        run = propagate(system, x0, p0, sim.duration, sim.output_interval, settings, compiled)
+        angle = np.radians(run.outputs[:, column])
+        out.append((time_to_threshold(run.times, angle, threshold), float(angle.max())))
     return out
-
-
-def _dcm_stack(q: np.ndarray) -> np.ndarray:
-    """DCMs of an (n, 4) quaternion stack through the frames Function (mapped)."""
-    import casadi as ca
-
-    from spaceflight.frames.quaternion import q_to_dcm
-
-    sym = ca.SX.sym("q", 4)
-    f = ca.Function("q_to_dcm", [sym], [q_to_dcm(sym)]).map(len(q))
-    return np.asarray(f(q.T)).T.reshape(-1, 3, 3).transpose(0, 2, 1)
 
 
 def spin_rate_sweep(case: AttitudeCase, show_progress: bool = True) -> pd.DataFrame:

@@ -1,11 +1,13 @@
 """Three-axis PID attitude control on the 2-1-3 Euler angles (ISEE-3 study, Sec. 6.3).
 
-The attitude of B relative to the rotating frame R is described by the 2-1-3 Euler
-angles :math:`\\theta = [\\theta_1, \\theta_2, \\theta_3]` (rotation about B2, then B1,
-then B3) integrated directly with the Euler-angle kinematics (seed eq. 19), which are
-singular at :math:`\\theta_2 = \\pm 90°`. Each body axis gets a PID torque on the angle
-that rotates about it (for small angles :math:`\\omega \\approx
-[\\dot\\theta_2, \\dot\\theta_1, \\dot\\theta_3]`):
+:class:`PidAttitudeLaw` is a :class:`~spaceflight.guidance.base.Law` on the attitude
+dynamics (:mod:`spaceflight.dynamics.attitude`). The attitude of B relative to the
+rotating frame R is described by the 2-1-3 Euler angles :math:`\\theta = [\\theta_1,
+\\theta_2, \\theta_3]` (rotation about B2, then B1, then B3; seed eq. 18), computed from
+the quaternion by the dynamics' signals with their rates (seed eq. 19, singular at
+:math:`\\theta_2 = \\pm 90°`). Each body axis gets a PID torque on the angle that
+rotates about it (for small angles :math:`\\omega \\approx [\\dot\\theta_2,
+\\dot\\theta_1, \\dot\\theta_3]`):
 
 .. math:: g_{c,a} = -\\left(k_p e_a + k_d \\dot e_a + k_i \\textstyle\\int e_a\\,dt\\right),
           \\qquad e = [\\theta_2, \\theta_1, \\theta_3]
@@ -15,8 +17,11 @@ closed loop is :math:`I s^3 + k_d s^2 + k_p s + k_i = 0`, which Routh's criterio
 stable iff :math:`k_p, k_d, k_i > 0` and :math:`k_i < k_p k_d / I`: the largest stable
 integral gain is exactly linear in :math:`k_d` (the seed's Fig. 9 finding).
 
-State of the closed loop (``PID_STATE``, 9): ``[theta (2-1-3) [rad], omega_BI_B [rad/s],
-integral of e [rad s]]``.
+The gains are the law's parameters (``kp``, ``ki``, ``kd``, ``max_torque`` under the
+case key ``control``). The integral of the error is state: the law declares it
+(:attr:`PidAttitudeLaw.integral_state`, ``pid_integral_x .. z`` [rad s]) with its
+integrand, and :class:`~spaceflight.control.integral_state.WithIntegralState` appends it
+to the dynamics' state, so a phase switch can reset it by a state jump.
 
 References
 ----------
@@ -29,38 +34,26 @@ References
 
 from __future__ import annotations
 
-import functools
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import casadi as ca
 
-from spaceflight.dynamics.attitude import (
-    PARAMETER_SIZE,
-    PARAMETER_SLICES,
-    euler_equations,
-    omega_relative_to_rotating_frame,
-    torques_from_dcm,
-)
-from spaceflight.dynamics.layout import StateLayout
-from spaceflight.frames.euler import euler_angle_rates, euler_to_dcm
+from spaceflight.dynamics.attitude import CONTROL_TORQUE
+from spaceflight.dynamics.layout import Layout, Variable
 
 __all__ = [
-    "PID_STATE",
+    "PID_EULER_LIMIT",
+    "PidAttitudeLaw",
+    "axis_errors",
     "largest_stable_integral_gain",
-    "pid_closed_loop_function",
-    "pid_closed_loop_rhs",
     "pid_torque",
 ]
 
-PID_STATE = StateLayout(
-    names=("theta1", "theta2", "theta3", "omega_x", "omega_y", "omega_z",
-           "integral_x", "integral_y", "integral_z"),
-    units=("rad", "rad", "rad", "rad/s", "rad/s", "rad/s", "rad*s", "rad*s", "rad*s"),
-)  # fmt: skip
-
-#: gains vector appended to the rigid-body parameters: kp [N m/rad], ki [N m/(rad s)],
-#: kd [N m s/rad], max_torque [N m] (<= 0: no limit).
-PID_GAIN_SIZE = 4
+#: |theta2| beyond which the 2-1-3 angles the law acts on are no longer usable [rad]
+PID_EULER_LIMIT = math.radians(85.0)
 
 
 def axis_errors(theta_213: Any) -> Any:
@@ -102,67 +95,63 @@ def pid_torque(
     return ca.if_else(max_torque > 0, limited, torque)
 
 
-def pid_closed_loop_rhs(x: Any, p: Any) -> Any:
-    """Closed-loop derivative of ``[theta_213, omega_BI_B, integral]`` (seed eqs. 11, 19).
+def _signal_vector(signals: Mapping[str, Any], template: str) -> Any:
+    return ca.vertcat(*(signals[template.format(k)] for k in (1, 2, 3)))
+
+
+@dataclass(frozen=True)
+class PidAttitudeLaw:
+    """PID on the 2-1-3 angles of B relative to R, per body axis (module docstring).
 
     Parameters
     ----------
-    x : casadi 9x1
-        :data:`PID_STATE`.
-    p : casadi (24+4)x1
-        Rigid-body parameters (:data:`spaceflight.dynamics.attitude.PARAMETER_SLICES`)
-        then ``[kp, ki, kd, max_torque]``.
+    kp, ki, kd : float
+        Nominal gains [N m/rad], [N m/(rad s)], [N m s/rad], >= 0.
+    max_torque : float
+        Nominal per-axis actuator limit [N m]; <= 0: no limit.
+    key : str
+        Case-file key of the law (``control``): parameters are ``control.kp`` ...
 
-    References
-    ----------
-    Langone (2003), eqs. (11), (18), (19); Schaub & Junkins, App. B (2-1-3 kinematics).
+    Reads the signals ``euler_213_theta{1,2,3}``, their ``_rate`` and the integral
+    state ``pid_integral_{x,y,z}``; sets ``control_torque_x .. z``.
     """
-    theta = x[0:3]
-    omega = x[3:6]
-    integral = x[6:9]
-    rb = p[0:PARAMETER_SIZE]
-    kp, ki, kd, max_torque = (p[PARAMETER_SIZE + k] for k in range(PID_GAIN_SIZE))
-    dcm_BR = euler_to_dcm(theta, "2-1-3")
-    omega_BR = omega_relative_to_rotating_frame(omega, dcm_BR, rb[PARAMETER_SLICES["rlp_rate"]])
-    theta_dot = euler_angle_rates(theta, omega_BR, "2-1-3")
-    error = axis_errors(theta)
-    error_rate = axis_errors(theta_dot)
-    control = pid_torque(error, error_rate, integral, kp, ki, kd, max_torque)
-    inertia = ca.reshape(rb[PARAMETER_SLICES["inertia_B"]], 3, 3)
-    torque = sum(torques_from_dcm(dcm_BR, control, rb).values(), ca.SX.zeros(3, 1))
-    return ca.vertcat(theta_dot, euler_equations(omega, inertia, torque), error)
 
+    kp: float
+    ki: float
+    kd: float
+    max_torque: float = 0.0
+    key: str = "control"
+    controls: tuple[str, ...] = CONTROL_TORQUE.names
 
-@functools.lru_cache(maxsize=2)
-def pid_closed_loop_function() -> ca.Function:
-    """Cached ``f(t, x, u, p) -> x_dot`` of :func:`pid_closed_loop_rhs` (``u`` unused)
-    and, as second output, the control torque [N m] in body axes."""
-    t = ca.SX.sym("t")
-    x = ca.SX.sym("x", 9)
-    u = ca.SX.sym("u", 3)
-    p = ca.SX.sym("p", PARAMETER_SIZE + PID_GAIN_SIZE)
-    return ca.Function(
-        "pid_attitude",
-        [t, x, u, p],
-        [pid_closed_loop_rhs(x, p) + 0 * ca.sum1(u)],
-        ["t", "x", "u", "p"],
-        ["x_dot"],
-    )
+    def parameter_layout(self) -> Layout:
+        """``kp``, ``ki``, ``kd`` (>= 0) and ``max_torque`` (<= 0: none), SI."""
+        inf = math.inf
+        return Layout(
+            [
+                Variable("kp", "N*m/rad", 100.0, 0.0, inf, self.kp),
+                Variable("ki", "N*m/(rad*s)", 1.0, 0.0, inf, self.ki),
+                Variable("kd", "N*m*s/rad", 1000.0, 0.0, inf, self.kd),
+                Variable("max_torque", "N*m", 1.0, -inf, inf, self.max_torque),
+            ]
+        )
 
+    @property
+    def integral_state(self) -> Layout:
+        """The integral of the axis errors, ``pid_integral_x .. z`` [rad s], zero at start."""
+        return Layout(Variable(f"pid_integral_{a}", "rad*s", 1.0) for a in "xyz")
 
-@functools.lru_cache(maxsize=2)
-def pid_control_function() -> ca.Function:
-    """Cached ``(x, p) -> control torque [N m]`` of the closed loop (for outputs)."""
-    x = ca.SX.sym("x", 9)
-    p = ca.SX.sym("p", PARAMETER_SIZE + PID_GAIN_SIZE)
-    theta = x[0:3]
-    rb = p[0:PARAMETER_SIZE]
-    kp, ki, kd, max_torque = (p[PARAMETER_SIZE + k] for k in range(PID_GAIN_SIZE))
-    dcm_BR = euler_to_dcm(theta, "2-1-3")
-    omega_BR = omega_relative_to_rotating_frame(x[3:6], dcm_BR, rb[PARAMETER_SLICES["rlp_rate"]])
-    theta_dot = euler_angle_rates(theta, omega_BR, "2-1-3")
-    control = pid_torque(axis_errors(theta), axis_errors(theta_dot), x[6:9], kp, ki, kd, max_torque)
-    return ca.Function("pid_control", [x, p], [control, dcm_BR], ["x", "p"], ["torque_B", "dcm_BR"])
+    def integrands(self, signals: Mapping[str, Any]) -> dict[str, Any]:
+        """Rates of :attr:`integral_state`: the axis errors [rad]."""
+        error = axis_errors(_signal_vector(signals, "euler_213_theta{}"))
+        return {f"pid_integral_{a}": error[k] for k, a in enumerate("xyz")}
+
+    def command(self, signals: Mapping[str, Any], g: Mapping[str, Any]) -> dict[str, Any]:
+        """The control torque ``control_torque_x .. z`` [N m] in body axes."""
+        error = axis_errors(_signal_vector(signals, "euler_213_theta{}"))
+        rate = axis_errors(_signal_vector(signals, "euler_213_theta{}_rate"))
+        integral = ca.vertcat(*(signals[f"pid_integral_{a}"] for a in "xyz"))
+        torque = pid_torque(error, rate, integral, g["kp"], g["ki"], g["kd"], g["max_torque"])
+        return {name: torque[k] for k, name in enumerate(self.controls)}
 
 
 def largest_stable_integral_gain(kp: float, kd: float, inertia: float) -> float:

@@ -1,19 +1,26 @@
 """Rigid-body attitude dynamics: Euler's equations with quaternion kinematics.
 
-State (``RIGID_BODY_STATE``): the scalar-last quaternion ``q_BR`` of the body frame B
-relative to the rotating libration-point frame R (``rlp``), then ``omega_BI_B``, the
-inertial angular velocity of B in body axes [rad/s]. The frame R rotates about its
-3-axis (the ecliptic normal) at ``rlp_rate`` [rad/s] relative to inertial space
-(2 pi per year: seed eq. 16 in canonical units, where 1 TU = year / 2 pi).
+:class:`RigidBodyAttitude` is a :class:`~spaceflight.dynamics.base.ControlledDynamics`:
 
-Parameters (``RIGID_BODY_PARAMETERS``, all SI): inertia tensor about the centre of
-mass (9 entries, column-major), ``rlp_rate``, the gravitational parameters of the two
-primaries and the vectors from the spacecraft to each primary in R (the spacecraft is
-held at a fixed point of R: over a 9000 s or 3-day attitude run the orbit moves it by
-well under 1 % of its distance to either primary), the solar-pressure torque in R and a
-user torque in B. The input ``u`` is a control torque in B [N m].
+state (:data:`RIGID_BODY_STATE`)
+    the scalar-last quaternion ``q1 .. q4`` (``q_BR``) of the body frame B relative to
+    the rotating libration-point frame R, then ``omega_x .. omega_z``
+    (``omega_BI_B``), the inertial angular velocity of B in body axes [rad/s]. R rotates
+    about its 3-axis (the ecliptic normal) at ``rlp_rate`` [rad/s] relative to inertial
+    space (2 pi per year: seed eq. 16 in canonical units, where 1 TU = year / 2 pi).
+control (:data:`CONTROL_TORQUE`)
+    ``control_torque_x .. _z``, the control torque in B [N m].
+parameters (:data:`RIGID_BODY_PARAMETERS`, all SI)
+    the inertia tensor about the centre of mass in B, ``rlp_rate``, the gravitational
+    parameters of the two primaries and the vectors from the spacecraft to each primary
+    in R (the spacecraft is held at a fixed point of R: over a 9000 s or 3-day attitude
+    run the orbit moves it by well under 1 % of its distance to either primary), the
+    solar-pressure torque in R, a user torque in B and the gain of the quaternion-norm
+    term (:func:`quaternion_rate`).
 
-The torque is a sum of named terms (:func:`rigid_body_torques`).
+The torque is a sum of named terms (:func:`attitude_torques`). The signals hold the
+state, the DCM ``dcm_BR``, the 2-1-3 angles of B relative to R with their rates (the PID
+law of :mod:`spaceflight.control.pid` reads them) and the nutation angle.
 
 References
 ----------
@@ -26,53 +33,76 @@ References
 
 from __future__ import annotations
 
-import functools
+import math
+from dataclasses import dataclass
 from typing import Any
 
 import casadi as ca
 
-from spaceflight.dynamics.layout import StateLayout
-from spaceflight.dynamics.torques import (
-    body_fixed_torque,
-    gravity_gradient_torque,
-    rotating_frame_fixed_torque,
-)
-from spaceflight.frames.quaternion import q_dot, q_to_dcm
+from spaceflight.dynamics.base import ControlledDynamics, Named
+from spaceflight.dynamics.layout import Layout, Variable
+from spaceflight.dynamics.torques import ENVIRONMENT_PARAMETERS, environment_torques, vector
+from spaceflight.frames.dcm import _elementary
+from spaceflight.frames.euler import _parity, euler_angle_rates, parse_sequence
+from spaceflight.frames.quaternion import q_dot as quaternion_kinematics
+from spaceflight.frames.quaternion import q_to_dcm
 
 __all__ = [
-    "PARAMETER_SLICES",
+    "CONTROL_TORQUE",
+    "ORIENTATION_OUTPUTS",
+    "QUATERNION",
+    "QUATERNION_NORM_GAIN",
+    "SINGULARITY_TOLERANCE",
+    "attitude_signals",
+    "euler_angles",
+    "orientation_outputs",
+    "quaternion_rate",
+    "RIGID_BODY_OUTPUTS",
     "RIGID_BODY_PARAMETERS",
     "RIGID_BODY_STATE",
     "TORQUE_TERMS",
-    "omega_relative_to_rotating_frame",
-    "rigid_body_function",
-    "rigid_body_outputs_function",
-    "rigid_body_rhs",
-    "rigid_body_torques",
-    "rotational_kinetic_energy",
-    "torques_from_dcm",
+    "RigidBodyAttitude",
     "euler_equations",
-    "PARAMETER_SIZE",
+    "inertia_parameters",
+    "inertia_tensor",
+    "omega_relative_to_rotating_frame",
+    "rotational_kinetic_energy",
 ]
 
-RIGID_BODY_STATE = StateLayout(
-    names=("q1", "q2", "q3", "q4", "omega_x", "omega_y", "omega_z"),
-    units=("1", "1", "1", "1", "rad/s", "rad/s", "rad/s"),
+QUATERNION = Layout(
+    Variable(f"q{k}", "1", 1.0, -1.5, 1.5, 1.0 if k == 4 else 0.0) for k in range(1, 5)
 )
 
-#: Named slices of the parameter vector ``p`` (SI units).
-PARAMETER_SLICES: dict[str, slice] = {
-    "inertia_B": slice(0, 9),  # kg m^2, 3x3 column-major
-    "rlp_rate": slice(9, 10),  # rad/s
-    "mu_sun": slice(10, 11),  # m^3/s^2
-    "mu_earth": slice(11, 12),  # m^3/s^2
-    "r_to_sun_R": slice(12, 15),  # m
-    "r_to_earth_R": slice(15, 18),  # m
-    "srp_torque_R": slice(18, 21),  # N m
-    "body_torque_B": slice(21, 24),  # N m
-}
-RIGID_BODY_PARAMETERS = tuple(PARAMETER_SLICES)
-PARAMETER_SIZE = 24
+RIGID_BODY_STATE = QUATERNION + Layout(Variable(f"omega_{a}", "rad/s", scale=0.1) for a in "xyz")
+
+CONTROL_TORQUE = Layout(Variable(f"control_torque_{a}", "N*m", scale=1.0) for a in "xyz")
+
+#: the six independent entries of the symmetric inertia tensor about the centre of mass
+_INERTIA_ENTRIES = ("xx", "yy", "zz", "xy", "xz", "yz")
+
+
+def inertia_parameters(prefix: str = "inertia_B") -> Layout:
+    """The six entries of a symmetric inertia tensor [kg m^2] as parameters."""
+    return Layout(
+        Variable(f"{prefix}_{e}", "kg*m**2", scale=1e4, nominal=1.0 if e[0] == e[1] else 0.0)
+        for e in _INERTIA_ENTRIES
+    )
+
+
+def inertia_tensor(p: Named, prefix: str = "inertia_B") -> Any:
+    """The 3x3 symmetric tensor from the parameters of :func:`inertia_parameters`."""
+    e = {k: p[f"{prefix}_{k}"] for k in _INERTIA_ENTRIES}
+    return ca.vertcat(
+        ca.horzcat(e["xx"], e["xy"], e["xz"]),
+        ca.horzcat(e["xy"], e["yy"], e["yz"]),
+        ca.horzcat(e["xz"], e["yz"], e["zz"]),
+    )
+
+
+#: gain k of the quaternion-norm term of :func:`quaternion_rate`, [1/s]
+QUATERNION_NORM_GAIN = Layout([Variable("quaternion_norm_gain", "1/s", 0.1, 0.0, 10.0, 0.1)])
+
+RIGID_BODY_PARAMETERS = inertia_parameters() + ENVIRONMENT_PARAMETERS + QUATERNION_NORM_GAIN
 
 TORQUE_TERMS = (
     "gravity_gradient_sun",
@@ -82,9 +112,40 @@ TORQUE_TERMS = (
     "control",
 )
 
+#: orientation columns every attitude model outputs: the nutation angle, the 3-1-3
+#: precession and spin angles and the 2-1-3 angles of B relative to R, and q_BR
+ORIENTATION_OUTPUTS = (
+    "nutation_angle_deg",
+    "precession_angle_deg",
+    "spin_angle_deg",
+    "theta1_deg",
+    "theta2_deg",
+    "theta3_deg",
+    "q1",
+    "q2",
+    "q3",
+    "q4",
+)
 
-def _param(p: Any, name: str) -> Any:
-    return p[PARAMETER_SLICES[name]]
+#: |sin theta2| (symmetric) or |cos theta2| (asymmetric sequences) below which the
+#: Euler angles take the singular convention [-] (the default of
+#: :func:`spaceflight.frames.euler.dcm_to_euler`)
+SINGULARITY_TOLERANCE = 1e-8
+
+RIGID_BODY_OUTPUTS = (
+    *ORIENTATION_OUTPUTS,
+    "omega_x_radps",
+    "omega_y_radps",
+    "omega_z_radps",
+    "kinetic_energy_J",
+    "angular_momentum_Nms",
+    "angular_momentum_R_x_Nms",
+    "angular_momentum_R_y_Nms",
+    "angular_momentum_R_z_Nms",
+    "control_x_Nm",
+    "control_y_Nm",
+    "control_z_Nm",
+)
 
 
 def omega_relative_to_rotating_frame(omega_BI_B: Any, dcm_BR: Any, rlp_rate: Any) -> Any:
@@ -111,94 +172,26 @@ def omega_relative_to_rotating_frame(omega_BI_B: Any, dcm_BR: Any, rlp_rate: Any
     return omega_BI_B - rlp_rate * dcm_BR[:, 2]
 
 
-def rigid_body_torques(x: Any, u: Any, p: Any) -> dict[str, Any]:
-    """The named external torques on the rigid body, each 3x1 in body axes [N m].
-
-    Terms: ``gravity_gradient_sun``, ``gravity_gradient_earth`` (seed eq. 12, see
-    :func:`spaceflight.dynamics.torques.gravity_gradient_torque`), ``solar_pressure``
-    (constant in R, seed eq. 13), ``body_fixed`` (user torque in B) and ``control``
-    (the input ``u``).
-
-    Parameters
-    ----------
-    x : casadi 7x1
-        State ``[q_BR, omega_BI_B]``.
-    u : casadi 3x1
-        Control torque in B, [N m].
-    p : casadi 24x1
-        Parameters, see :data:`PARAMETER_SLICES`.
-
-    References
-    ----------
-    Langone (2003), eqs. (12)-(13); Hughes (1986), Sec. 8.1.
-    """
-    return torques_from_dcm(q_to_dcm(x[0:4]), u, p)
-
-
-def torques_from_dcm(dcm_BR: Any, u: Any, p: Any) -> dict[str, Any]:
-    """As :func:`rigid_body_torques`, given the attitude as ``dcm_BR`` (3x3)."""
-    inertia = ca.reshape(_param(p, "inertia_B"), 3, 3)
-    return {
-        "gravity_gradient_sun": gravity_gradient_torque(
-            inertia, ca.mtimes(dcm_BR, _param(p, "r_to_sun_R")), _param(p, "mu_sun")
-        ),
-        "gravity_gradient_earth": gravity_gradient_torque(
-            inertia, ca.mtimes(dcm_BR, _param(p, "r_to_earth_R")), _param(p, "mu_earth")
-        ),
-        "solar_pressure": rotating_frame_fixed_torque(dcm_BR, _param(p, "srp_torque_R")),
-        "body_fixed": body_fixed_torque(_param(p, "body_torque_B")),
-        "control": body_fixed_torque(u),
-    }
-
-
 def euler_equations(omega_BI_B: Any, inertia_B: Any, torque_B: Any) -> Any:
     """Angular acceleration from Euler's equations, body axes [rad/s^2].
 
     .. math:: \\dot{\\boldsymbol\\omega} = \\mathbf I^{-1}\\left(\\mathbf g -
               \\boldsymbol\\omega\\times\\mathbf I\\boldsymbol\\omega\\right)
 
+    Parameters
+    ----------
+    omega_BI_B : casadi 3x1
+        Inertial angular velocity in body axes, [rad/s].
+    inertia_B : casadi 3x3
+        Inertia tensor about the centre of mass, body axes, [kg m^2].
+    torque_B : casadi 3x1
+        Sum of the external torques, body axes, [N m].
+
     References
     ----------
     Hughes (1986) eq. (3.3.19); Wie (2008) eq. (5.52); Langone (2003) eq. (11).
     """
     return ca.solve(inertia_B, torque_B - ca.cross(omega_BI_B, ca.mtimes(inertia_B, omega_BI_B)))
-
-
-def rigid_body_rhs(x: Any, u: Any, p: Any) -> Any:
-    """State derivative of the rigid body (Euler's equations + quaternion kinematics).
-
-    .. math::
-        \\mathbf I\\dot{\\boldsymbol\\omega} = -\\boldsymbol\\omega\\times\\mathbf I
-        \\boldsymbol\\omega + \\sum_k \\mathbf g_k, \\qquad
-        \\dot q = \\tfrac12\\,\\Xi(q)\\,\\boldsymbol\\omega^{b,rlp}
-
-    Parameters
-    ----------
-    x : casadi 7x1
-        ``[q_BR (scalar-last), omega_BI_B [rad/s]]``.
-    u : casadi 3x1
-        Control torque in B, [N m].
-    p : casadi 24x1
-        Parameters (:data:`PARAMETER_SLICES`).
-
-    Returns
-    -------
-    casadi 7x1
-        ``[q_dot [1/s], omega_dot [rad/s^2]]``.
-
-    References
-    ----------
-    Euler's equations: Hughes (1986) eq. (3.3.19), Wie (2008) eq. (5.52), seed eq. (11).
-    Kinematics: Hughes (1986) eq. (2.5.27), seed eqs. (15)-(16).
-    """
-    q = x[0:4]
-    omega = x[4:7]
-    inertia = ca.reshape(_param(p, "inertia_B"), 3, 3)
-    dcm_BR = q_to_dcm(q)
-    torque = sum(torques_from_dcm(dcm_BR, u, p).values(), ca.SX.zeros(3, 1))
-    omega_dot = euler_equations(omega, inertia, torque)
-    omega_BR = omega_relative_to_rotating_frame(omega, dcm_BR, _param(p, "rlp_rate"))
-    return ca.vertcat(q_dot(q, omega_BR), omega_dot)
 
 
 def rotational_kinetic_energy(omega_BI_B: Any, inertia_B: Any) -> Any:
@@ -209,50 +202,212 @@ def rotational_kinetic_energy(omega_BI_B: Any, inertia_B: Any) -> Any:
     return 0.5 * ca.dot(omega_BI_B, ca.mtimes(inertia_B, omega_BI_B))
 
 
-@functools.lru_cache(maxsize=2)
-def rigid_body_function() -> ca.Function:
-    """Cached ``casadi.Function`` ``f(t, x, u, p) -> x_dot`` of :func:`rigid_body_rhs`."""
-    t = ca.SX.sym("t")
-    x = ca.SX.sym("x", 7)
-    u = ca.SX.sym("u", 3)
-    p = ca.SX.sym("p", PARAMETER_SIZE)
-    return ca.Function(
-        "rigid_body_attitude",
-        [t, x, u, p],
-        [rigid_body_rhs(x, u, p)],
-        ["t", "x", "u", "p"],
-        ["x_dot"],
-    )
+def quaternion_rate(q_BR: Any, omega_BR_B: Any, gain: Any) -> Any:
+    """Quaternion kinematics with a term that keeps the norm at one [1/s].
 
+    .. math:: \\dot q = \\tfrac12\\,\\Xi(q)\\,\\boldsymbol\\omega + k\\,(1 - |q|^2)\\,q
 
-@functools.lru_cache(maxsize=2)
-def rigid_body_outputs_function() -> ca.Function:
-    """Cached Function ``(x, u, p) -> (dcm_BR, omega_BR_B, energy, h_B, h_R, torques)``.
+    Since :math:`q^T\\Xi(q) = 0`, the first term leaves :math:`|q|` unchanged and
+    :math:`\\tfrac{d}{dt}|q|^2 = 2k(1 - |q|^2)|q|^2`: the unit sphere attracts with time
+    constant :math:`1/(2k)` the round-off and truncation drift of the integrator. The
+    term is along :math:`q`, so the rotation it represents is untouched (Baumgarte's
+    stabilisation of an integral of motion). Explicit Runge-Kutta steps stay stable for
+    :math:`2kh` below about 2.8 (h < 14 s at the default k = 0.1 /s).
 
-    ``energy`` is the rotational kinetic energy [J]; ``h_B``/``h_R`` the angular
-    momentum :math:`\\mathbf I\\boldsymbol\\omega` [N m s] in body and in R axes (in R
-    it is constant for torque-free motion only at ``rlp_rate = 0``); ``torques`` a 3x5
-    matrix whose columns are the :data:`TORQUE_TERMS`.
+    Parameters
+    ----------
+    q_BR : casadi 4x1
+        Scalar-last quaternion of B relative to R (norm near one).
+    omega_BR_B : casadi 3x1
+        Angular velocity of B relative to R in body axes, [rad/s].
+    gain : casadi scalar
+        k, [1/s].
+
+    References
+    ----------
+    Hughes (1986) eq. (2.5.27) (kinematics); Baumgarte, J., "Stabilization of
+    constraints and integrals of motion in dynamical systems", Comput. Methods Appl.
+    Mech. Eng. 1 (1972) 1-16.
     """
-    x = ca.SX.sym("x", 7)
-    u = ca.SX.sym("u", 3)
-    p = ca.SX.sym("p", PARAMETER_SIZE)
-    inertia = ca.reshape(_param(p, "inertia_B"), 3, 3)
-    dcm_BR = q_to_dcm(x[0:4])
-    omega = x[4:7]
-    h_B = ca.mtimes(inertia, omega)
-    terms = rigid_body_torques(x, u, p)
-    return ca.Function(
-        "rigid_body_outputs",
-        [x, u, p],
-        [
-            dcm_BR,
-            omega_relative_to_rotating_frame(omega, dcm_BR, _param(p, "rlp_rate")),
-            rotational_kinetic_energy(omega, inertia),
-            h_B,
-            ca.mtimes(dcm_BR.T, h_B),
-            ca.horzcat(*(terms[name] for name in TORQUE_TERMS)),
-        ],
-        ["x", "u", "p"],
-        ["dcm_BR", "omega_BR_B", "energy", "h_B", "h_R", "torques"],
-    )
+    return quaternion_kinematics(q_BR, omega_BR_B) + gain * (1.0 - ca.dot(q_BR, q_BR)) * q_BR
+
+
+def euler_angles(
+    dcm: Any, sequence: str, tolerance: float = SINGULARITY_TOLERANCE
+) -> tuple[Any, Any]:
+    """Euler angles of a DCM as CasADi expressions, with the singular convention.
+
+    The formulas and the convention of :func:`spaceflight.frames.euler.dcm_to_euler`
+    (its numeric twin, pinned equal by a test) with :math:`(i, j, k)` the axes and
+    :math:`\\epsilon = +1` for a cyclic sequence:
+
+    asymmetric
+        :math:`\\theta_2 = \\mathrm{atan2}(\\epsilon A_{ki}, \\mu)`,
+        :math:`\\mu = |\\cos\\theta_2| = \\sqrt{A_{kj}^2 + A_{kk}^2}`,
+        :math:`\\theta_1 = \\mathrm{atan2}(-\\epsilon A_{kj}, A_{kk})`,
+        :math:`\\theta_3 = \\mathrm{atan2}(-\\epsilon A_{ji}, A_{ii})`
+    symmetric
+        :math:`\\theta_2 = \\mathrm{atan2}(\\mu, A_{ii})`,
+        :math:`\\mu = \\sin\\theta_2 = \\sqrt{A_{ij}^2 + A_{ik}^2}`,
+        :math:`\\theta_1 = \\mathrm{atan2}(A_{ij}, -\\epsilon A_{ik})`,
+        :math:`\\theta_3 = \\mathrm{atan2}(A_{ji}, \\epsilon A_{ki})`
+
+    (``dcm_to_euler`` takes :math:`\\theta_2` by arcsin or arccos; the atan2 form keeps
+    full precision next to the singularity, where the arccos of :math:`A_{ii} \\approx 1`
+    is quantised to steps of 1.5e-8 rad). Where the margin :math:`\\mu` is below
+    ``tolerance`` the angles are :math:`\\theta_1 = 0` and the whole rotation about the
+    (then parallel) first and third axes in :math:`\\theta_3`.
+
+    Parameters
+    ----------
+    dcm : casadi 3x3
+        Passive rotation matrix.
+    sequence : str
+        Euler sequence (``"3-1-3"``, ``"2-1-3"``, ...).
+    tolerance : float
+        Singular band of the margin [-].
+
+    Returns
+    -------
+    angles : casadi 3x1
+        ``[theta1, theta2, theta3]`` [rad].
+    margin : casadi scalar
+        Distance from the singularity [-].
+
+    References
+    ----------
+    Schaub & Junkins, *Analytical Mechanics of Space Systems*, App. B; Diebel (2006),
+    Sec. 5.
+    """
+    axes = parse_sequence(sequence)
+    i, j = axes[0] - 1, axes[1] - 1
+    eps = _parity(axes)
+    k = 3 - i - j
+    if axes[0] == axes[2]:
+        margin = ca.sqrt(dcm[i, j] ** 2 + dcm[i, k] ** 2)
+        theta2 = ca.atan2(margin, dcm[i, i])
+        theta1 = ca.atan2(dcm[i, j], -eps * dcm[i, k])
+        theta3 = ca.atan2(dcm[j, i], eps * dcm[k, i])
+    else:
+        margin = ca.sqrt(dcm[k, j] ** 2 + dcm[k, k] ** 2)
+        theta2 = ca.atan2(eps * dcm[k, i], margin)
+        theta1 = ca.atan2(-eps * dcm[k, j], dcm[k, k])
+        theta3 = ca.atan2(-eps * dcm[j, i], dcm[i, i])
+    # theta1 = 0: A = R_k3(theta3) R_j(theta2)  ->  R_k3(theta3) = A R_j(theta2)^T
+    third = axes[2] - 1
+    m = ca.mtimes(dcm, _elementary(theta2, axes[1]).T)
+    b, c = (third + 1) % 3, (third + 2) % 3
+    singular = margin < tolerance
+    theta1 = ca.if_else(singular, 0.0, theta1)
+    theta3 = ca.if_else(singular, ca.atan2(m[b, c], m[b, b]), theta3)
+    return ca.vertcat(theta1, theta2, theta3), margin
+
+
+def attitude_signals(t: Any, x: Named, omega_BI_B: Any, rlp_rate: Any) -> Named:
+    """Signals shared by the attitude models, from the quaternion and the body rate.
+
+    ``dcm_BR`` is :math:`R(q)/|q|^2`, an exact rotation for any non-zero ``q`` (the
+    quadratic form of :func:`~spaceflight.frames.quaternion.q_to_dcm` scales with
+    :math:`|q|^2`). ``nutation_angle`` [rad] is the angle between the body and R 3-axes
+    (3-1-3 theta2, seed eq. 10; ``atan2`` keeps it accurate near zero). The 3-1-3
+    angles ``euler_313_theta1 .. 3`` (seed eq. 10) and the 2-1-3 angles
+    ``euler_213_theta1 .. 3`` (seed eq. 18) [rad] are those of :func:`euler_angles`,
+    with their margins ``euler_313_margin`` and ``euler_213_margin`` from the
+    singularity; the 2-1-3 rates ``euler_213_theta1_rate ..`` [rad/s] (seed eq. 19,
+    singular at theta2 = +-90 deg) serve the PID law.
+    """
+    q = ca.vertcat(x["q1"], x["q2"], x["q3"], x["q4"])
+    dcm_BR = q_to_dcm(q) / ca.dot(q, q)
+    omega_BR = omega_relative_to_rotating_frame(omega_BI_B, dcm_BR, rlp_rate)
+    sin_nutation = ca.sqrt(dcm_BR[0, 2] ** 2 + dcm_BR[1, 2] ** 2)
+    signals: Named = {"time": t, **x, "q_BR": q, "dcm_BR": dcm_BR}
+    signals |= {"omega_BI_B": omega_BI_B, "omega_BR_B": omega_BR}
+    signals["nutation_angle"] = ca.atan2(sin_nutation, dcm_BR[2, 2])
+    for sequence in ("3-1-3", "2-1-3"):
+        key = "euler_" + sequence.replace("-", "")
+        theta, margin = euler_angles(dcm_BR, sequence)
+        signals[f"{key}_margin"] = margin
+        for k in range(3):
+            signals[f"{key}_theta{k + 1}"] = theta[k]
+    theta_213 = ca.vertcat(*(signals[f"euler_213_theta{k}"] for k in (1, 2, 3)))
+    theta_dot = euler_angle_rates(theta_213, omega_BR, "2-1-3")
+    for k in range(3):
+        signals[f"euler_213_theta{k + 1}_rate"] = theta_dot[k]
+    return signals
+
+
+def orientation_outputs(signals: Named) -> Named:
+    """The :data:`ORIENTATION_OUTPUTS` columns from :func:`attitude_signals`."""
+    deg = 180.0 / math.pi
+    out: Named = {"nutation_angle_deg": signals["nutation_angle"] * deg}
+    out["precession_angle_deg"] = signals["euler_313_theta1"] * deg
+    out["spin_angle_deg"] = signals["euler_313_theta3"] * deg
+    out |= {f"theta{k}_deg": signals[f"euler_213_theta{k}"] * deg for k in (1, 2, 3)}
+    return out | {f"q{k}": signals[f"q{k}"] for k in range(1, 5)}
+
+
+@dataclass(frozen=True, eq=False)
+class RigidBodyAttitude(ControlledDynamics):
+    """A rigid spacecraft at a fixed point of the rotating frame R (seed Sec. 6.2).
+
+    .. math::
+        \\mathbf I\\dot{\\boldsymbol\\omega} = -\\boldsymbol\\omega\\times\\mathbf I
+        \\boldsymbol\\omega + \\sum_k \\mathbf g_k, \\qquad
+        \\dot q = \\tfrac12\\,\\Xi(q)\\,\\boldsymbol\\omega^{b,rlp} + k(1 - |q|^2)\\,q
+
+    with the torques :math:`\\mathbf g_k` of :data:`TORQUE_TERMS` (the control torque
+    ``u`` among them) and the norm-keeping kinematics of :func:`quaternion_rate`.
+
+    Outputs (:data:`RIGID_BODY_OUTPUTS`): the orientation columns (nutation angle, the
+    quaternion), body rates, kinetic energy, the angular momentum's magnitude and its
+    components in R, and the control torque.
+
+    References
+    ----------
+    Euler's equations: Hughes (1986) eq. (3.3.19), Wie (2008) eq. (5.52), seed eq. (11).
+    Kinematics: Hughes (1986) eq. (2.5.27), seed eqs. (15)-(16).
+    """
+
+    name: str = "rigid_body_attitude"
+
+    @property
+    def state(self) -> Layout:
+        """:data:`RIGID_BODY_STATE`."""
+        return RIGID_BODY_STATE
+
+    @property
+    def control(self) -> Layout:
+        """:data:`CONTROL_TORQUE` (zero by default)."""
+        return CONTROL_TORQUE
+
+    @property
+    def parameters(self) -> Layout:
+        """:data:`RIGID_BODY_PARAMETERS`."""
+        return RIGID_BODY_PARAMETERS
+
+    def signals(self, t: Any, x: Named, p: Named) -> Named:
+        """Attitude signals (:func:`attitude_signals`)."""
+        omega = ca.vertcat(x["omega_x"], x["omega_y"], x["omega_z"])
+        return attitude_signals(t, x, omega, p["rlp_rate"])
+
+    def derivative(self, signals: Named, u: Named, p: Named) -> tuple[Named, Named]:
+        """``q_dot``, ``omega_dot`` (Euler) and the outputs."""
+        inertia = inertia_tensor(p)
+        dcm_BR = signals["dcm_BR"]
+        omega = signals["omega_BI_B"]
+        control = vector(u, "control_torque")
+        terms = environment_torques(inertia, dcm_BR, p) | {"control": control}
+        torque = sum((terms[k] for k in TORQUE_TERMS), ca.SX.zeros(3, 1))
+        omega_dot = euler_equations(omega, inertia, torque)
+        q_dot = quaternion_rate(signals["q_BR"], signals["omega_BR_B"], p["quaternion_norm_gain"])
+        h_B = ca.mtimes(inertia, omega)
+        h_R = ca.mtimes(dcm_BR.T, h_B)
+        xdot = {f"q{k + 1}": q_dot[k] for k in range(4)}
+        xdot |= {f"omega_{a}": omega_dot[k] for k, a in enumerate("xyz")}
+        outputs = orientation_outputs(signals)
+        outputs |= {f"omega_{a}_radps": omega[k] for k, a in enumerate("xyz")}
+        outputs["kinetic_energy_J"] = rotational_kinetic_energy(omega, inertia)
+        outputs["angular_momentum_Nms"] = ca.norm_2(h_B)
+        outputs |= {f"angular_momentum_R_{a}_Nms": h_R[k] for k, a in enumerate("xyz")}
+        outputs |= {f"control_{a}_Nm": control[k] for k, a in enumerate("xyz")}
+        return xdot, outputs

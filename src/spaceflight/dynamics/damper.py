@@ -29,8 +29,11 @@ about O at the current :math:`\\xi`. Their rates (body-frame derivatives, seed e
        \\boldsymbol\\omega) - c\\dot\\xi - k\\xi
 
 and :math:`\\mathbf v, \\boldsymbol\\omega, \\dot\\xi` come from the linear solve of the
-symmetric positive-definite mass matrix. State (``DAMPER_STATE``, 12):
-``[q_BR (4), p (3), h (3), p_n, xi]``. The orbit is not propagated: the uniform part of
+symmetric positive-definite mass matrix. :class:`DamperAttitude` is the
+:class:`~spaceflight.dynamics.base.ControlledDynamics`: state (:data:`DAMPER_STATE`)
+``q1 .. q4`` (q_BR), ``p_x .. p_z`` [N s], ``h_x .. h_z`` [N m s] (body axes), ``p_n``
+[N s] and ``xi`` [m]; control: the control torque in B (added to :math:`\\mathbf g`);
+parameters (:data:`DAMPER_PARAMETERS`) by name, SI. The orbit is not propagated: the uniform part of
 the primaries' gravity accelerates every mass element alike and drops out of the relative
 motion, so ``f = 0`` here (the seed propagates it; the effect on the attitude is the
 gravity gradient, kept as a torque).
@@ -45,73 +48,101 @@ References
 
 from __future__ import annotations
 
-import functools
+from dataclasses import dataclass
 from typing import Any
 
 import casadi as ca
 
-from spaceflight.dynamics.attitude import omega_relative_to_rotating_frame
-from spaceflight.dynamics.layout import StateLayout
-from spaceflight.dynamics.torques import (
-    body_fixed_torque,
-    gravity_gradient_torque,
-    rotating_frame_fixed_torque,
+from spaceflight.dynamics.attitude import (
+    CONTROL_TORQUE,
+    ORIENTATION_OUTPUTS,
+    QUATERNION,
+    QUATERNION_NORM_GAIN,
+    attitude_signals,
+    inertia_parameters,
+    inertia_tensor,
+    orientation_outputs,
+    quaternion_rate,
 )
-from spaceflight.frames.quaternion import q_dot, q_to_dcm
+from spaceflight.dynamics.base import ControlledDynamics, Named
+from spaceflight.dynamics.layout import Layout, Variable
+from spaceflight.dynamics.torques import ENVIRONMENT_PARAMETERS, environment_torques, vector
 
 __all__ = [
-    "DAMPER_PARAMETER_SLICES",
+    "DAMPER_OUTPUTS",
+    "DAMPER_PARAMETERS",
     "DAMPER_STATE",
-    "damper_function",
+    "DamperAttitude",
     "damper_mass_matrix",
-    "damper_outputs_function",
-    "damper_rhs",
     "damper_velocities",
 ]
 
-DAMPER_STATE = StateLayout(
-    names=("q1", "q2", "q3", "q4", "p_x", "p_y", "p_z", "h_x", "h_y", "h_z", "p_n", "xi"),
-    units=("1", "1", "1", "1", "N*s", "N*s", "N*s", "N*m*s", "N*m*s", "N*m*s", "N*s", "m"),
+DAMPER_STATE = QUATERNION + Layout(
+    [
+        *(Variable(f"p_{a}", "N*s", 1.0) for a in "xyz"),
+        *(Variable(f"h_{a}", "N*m*s", 3e3) for a in "xyz"),
+        Variable("p_n", "N*s", 1.0),
+        Variable("xi", "m", 0.5),
+    ]
 )
 
-DAMPER_PARAMETER_SLICES: dict[str, slice] = {
-    "body_inertia_O": slice(0, 9),  # kg m^2: rigid part (no particle) about O, col-major
-    "body_first_moment": slice(9, 12),  # kg m: rigid part, about O
-    "total_mass": slice(12, 13),  # kg (rigid part + particle)
-    "damper_mass": slice(13, 14),  # kg
-    "damper_position": slice(14, 17),  # m: neutral point s
-    "damper_axis": slice(17, 20),  # unit vector n
-    "damping": slice(20, 21),  # N s/m
-    "stiffness": slice(21, 22),  # N/m
-    "rlp_rate": slice(22, 23),  # rad/s
-    "mu_sun": slice(23, 24),
-    "mu_earth": slice(24, 25),
-    "r_to_sun_R": slice(25, 28),
-    "r_to_earth_R": slice(28, 31),
-    "srp_torque_R": slice(31, 34),
-    "body_torque_B": slice(34, 37),
-}
-DAMPER_PARAMETER_SIZE = 37
+
+def _vector_variables(prefix: str, unit: str, scale: float) -> list[Variable]:
+    return [Variable(f"{prefix}_{a}", unit, scale) for a in "xyz"]
 
 
-def _param(p: Any, name: str) -> Any:
-    return p[DAMPER_PARAMETER_SLICES[name]]
+#: Rigid part about the body origin O: ``body_inertia_O_*`` [kg m^2] (no particle) and
+#: ``body_first_moment_*`` [kg m]; ``total_mass`` [kg] (rigid part + particle);
+#: ``damper_mass`` [kg]; the neutral point ``damper_position_*`` (s) [m] and unit axis
+#: ``damper_axis_*`` (n) in B; ``damping`` [N s/m]; ``stiffness`` [N/m]; then the
+#: torque environment and the quaternion-norm gain.
+DAMPER_PARAMETERS = (
+    inertia_parameters("body_inertia_O")
+    + Layout(
+        [
+            *_vector_variables("body_first_moment", "kg*m", 10.0),
+            Variable("total_mass", "kg", 500.0, 0.0, nominal=1.0),
+            Variable("damper_mass", "kg", 10.0, 0.0, nominal=1.0),
+            *_vector_variables("damper_position", "m", 1.0),
+            *_vector_variables("damper_axis", "1", 1.0),
+            Variable("damping", "N*s/m", 100.0, 0.0),
+            Variable("stiffness", "N/m", 1000.0, 0.0),
+        ]
+    )
+    + ENVIRONMENT_PARAMETERS
+    + QUATERNION_NORM_GAIN
+)
+
+DAMPER_OUTPUTS = (
+    *ORIENTATION_OUTPUTS,
+    "omega_x_radps",
+    "omega_y_radps",
+    "omega_z_radps",
+    "damper_displacement_m",
+    "damper_rate_mps",
+    "total_energy_J",
+    "angular_momentum_Nms",
+    "angular_momentum_R_x_Nms",
+    "angular_momentum_R_y_Nms",
+    "angular_momentum_R_z_Nms",
+    "control_x_Nm",
+    "control_y_Nm",
+    "control_z_Nm",
+)
 
 
-def _system_moments(xi: Any, p: Any) -> tuple[Any, Any, Any]:
+def _system_moments(xi: Any, p: Named) -> tuple[Any, Any, Any]:
     """First moment c, second moment J (about O) and particle position r, all in B."""
-    m_d = _param(p, "damper_mass")
-    s = _param(p, "damper_position")
-    n = _param(p, "damper_axis")
-    r = s + xi * n
-    c = _param(p, "body_first_moment") + m_d * r
-    J = ca.reshape(_param(p, "body_inertia_O"), 3, 3) + m_d * (
+    m_d = p["damper_mass"]
+    r = vector(p, "damper_position") + xi * vector(p, "damper_axis")
+    c = vector(p, "body_first_moment") + m_d * r
+    J = inertia_tensor(p, "body_inertia_O") + m_d * (
         ca.dot(r, r) * ca.DM.eye(3) - ca.mtimes(r, r.T)
     )
     return c, J, r
 
 
-def damper_mass_matrix(xi: Any, p: Any) -> Any:
+def damper_mass_matrix(xi: Any, p: Named) -> Any:
     """The 7x7 matrix M with ``[p; h; p_n] = M [v; omega; xi_dot]``.
 
     Derivation (Hughes 1986, Sec. 6.1): the particle's inertial velocity is
@@ -130,15 +161,22 @@ def damper_mass_matrix(xi: Any, p: Any) -> Any:
         \\mathbf c^\\times & \\mathbf J & m_d\\mathbf s^\\times\\mathbf n \\\\
         m_d\\mathbf n^T & -m_d\\mathbf n^T\\mathbf s^\\times & m_d \\end{bmatrix}
 
+    Parameters
+    ----------
+    xi : casadi scalar
+        Damper displacement from its neutral point, [m].
+    p : mapping
+        :data:`DAMPER_PARAMETERS` by name, SI.
+
     References
     ----------
     Hughes (1986), Sec. 6.1; Langone (2003), eqs. (20)-(22).
     """
     c, J, _ = _system_moments(xi, p)
-    m = _param(p, "total_mass")
-    m_d = _param(p, "damper_mass")
-    s = _param(p, "damper_position")
-    n = _param(p, "damper_axis")
+    m = p["total_mass"]
+    m_d = p["damper_mass"]
+    s = vector(p, "damper_position")
+    n = vector(p, "damper_axis")
     c_x = ca.skew(c)
     s_x = ca.skew(s)
     row1 = ca.horzcat(m * ca.DM.eye(3), -c_x, m_d * n)
@@ -147,104 +185,84 @@ def damper_mass_matrix(xi: Any, p: Any) -> Any:
     return ca.vertcat(row1, row2, row3)
 
 
-def damper_velocities(x: Any, p: Any) -> tuple[Any, Any, Any]:
+def damper_velocities(x: Named, p: Named) -> tuple[Any, Any, Any]:
     """Solve the momenta for ``v`` [m/s], ``omega_BI_B`` [rad/s] and ``xi_dot`` [m/s]."""
-    momenta = x[4:11]
-    y = ca.solve(damper_mass_matrix(x[11], p), momenta)
+    momenta = ca.vertcat(vector(x, "p"), vector(x, "h"), x["p_n"])
+    y = ca.solve(damper_mass_matrix(x["xi"], p), momenta)
     return y[0:3], y[3:6], y[6]
 
 
-def _torques(x: Any, omega: Any, p: Any) -> dict[str, Any]:
-    dcm_BR = q_to_dcm(x[0:4])
-    c, J, _ = _system_moments(x[11], p)
-    m = _param(p, "total_mass")
-    # inertia about the instantaneous system centre of mass (parallel-axis theorem)
-    r_cm = c / m
-    J_cm = J - m * (ca.dot(r_cm, r_cm) * ca.DM.eye(3) - ca.mtimes(r_cm, r_cm.T))
-    return {
-        "gravity_gradient_sun": gravity_gradient_torque(
-            J_cm, ca.mtimes(dcm_BR, _param(p, "r_to_sun_R")), _param(p, "mu_sun")
-        ),
-        "gravity_gradient_earth": gravity_gradient_torque(
-            J_cm, ca.mtimes(dcm_BR, _param(p, "r_to_earth_R")), _param(p, "mu_earth")
-        ),
-        "solar_pressure": rotating_frame_fixed_torque(dcm_BR, _param(p, "srp_torque_R")),
-        "body_fixed": body_fixed_torque(_param(p, "body_torque_B")),
-    }
+@dataclass(frozen=True, eq=False)
+class DamperAttitude(ControlledDynamics):
+    """Rigid body + spring-mass-damper in Hughes' momentum form (seed eqs. 15, 23-26).
 
-
-def damper_rhs(x: Any, p: Any) -> Any:
-    """State derivative of body + spring-mass-damper (seed eqs. 15, 23, 25, 26).
-
-    Parameters
-    ----------
-    x : casadi 12x1
-        ``[q_BR, p [N s], h [N m s], p_n [N s], xi [m]]``, momenta in body axes.
-    p : casadi 37x1
-        Parameters (:data:`DAMPER_PARAMETER_SLICES`).
-
-    Returns
-    -------
-    casadi 12x1
+    Signals: those of :func:`~spaceflight.dynamics.attitude.attitude_signals` plus ``v_B``
+    (velocity of O [m/s]), ``xi_dot`` [m/s] and the velocity vector ``y = [v; omega;
+    xi_dot]``. Outputs: :data:`DAMPER_OUTPUTS`; ``total_energy_J`` is kinetic + spring
+    energy :math:`\\tfrac12 y^T M y + \\tfrac12 k\\xi^2` [J], the angular momentum is
+    about O (the system centre of mass, held at rest).
 
     References
     ----------
     Hughes (1986), Sec. 6.1-6.2; Langone (2003), eqs. (23)-(26).
     """
-    q = x[0:4]
-    lin = x[4:7]
-    ang = x[7:10]
-    xi = x[11]
-    v, omega, xi_dot = damper_velocities(x, p)
-    m_d = _param(p, "damper_mass")
-    n = _param(p, "damper_axis")
-    _, _, r = _system_moments(xi, p)
-    torque = sum(_torques(x, omega, p).values(), ca.SX.zeros(3, 1))
-    p_dot = -ca.cross(omega, lin)
-    h_dot = -ca.cross(omega, ang) - ca.cross(v, lin) + torque
-    pn_dot = (
-        m_d * ca.dot(ca.cross(omega, n), v + ca.cross(omega, r))
-        - _param(p, "damping") * xi_dot
-        - _param(p, "stiffness") * xi
-    )
-    dcm_BR = q_to_dcm(q)
-    omega_BR = omega_relative_to_rotating_frame(omega, dcm_BR, _param(p, "rlp_rate"))
-    return ca.vertcat(q_dot(q, omega_BR), p_dot, h_dot, pn_dot, xi_dot)
 
+    name: str = "damper_attitude"
 
-@functools.lru_cache(maxsize=2)
-def damper_function() -> ca.Function:
-    """Cached ``casadi.Function`` ``f(t, x, u, p) -> x_dot`` (``u`` unused, size 3)."""
-    t = ca.SX.sym("t")
-    x = ca.SX.sym("x", 12)
-    u = ca.SX.sym("u", 3)
-    p = ca.SX.sym("p", DAMPER_PARAMETER_SIZE)
-    return ca.Function(
-        "damper_attitude",
-        [t, x, u, p],
-        [damper_rhs(x, p) + 0 * ca.sum1(u)],
-        ["t", "x", "u", "p"],
-        ["x_dot"],
-    )
+    @property
+    def state(self) -> Layout:
+        """:data:`DAMPER_STATE`."""
+        return DAMPER_STATE
 
+    @property
+    def control(self) -> Layout:
+        """The control torque in B, [N m]."""
+        return CONTROL_TORQUE
 
-@functools.lru_cache(maxsize=2)
-def damper_outputs_function() -> ca.Function:
-    """Cached Function ``(x, p) -> (dcm_BR, omega_BI_B, v, xi_dot, energy, h_R)``.
+    @property
+    def parameters(self) -> Layout:
+        """:data:`DAMPER_PARAMETERS`."""
+        return DAMPER_PARAMETERS
 
-    ``energy`` = kinetic + spring energy :math:`\\tfrac12 y^T M y + \\tfrac12 k\\xi^2` [J];
-    ``h_R`` the angular momentum about O in R axes [N m s].
-    """
-    x = ca.SX.sym("x", 12)
-    p = ca.SX.sym("p", DAMPER_PARAMETER_SIZE)
-    v, omega, xi_dot = damper_velocities(x, p)
-    y = ca.vertcat(v, omega, xi_dot)
-    energy = 0.5 * ca.dot(x[4:11], y) + 0.5 * _param(p, "stiffness") * x[11] ** 2
-    dcm_BR = q_to_dcm(x[0:4])
-    return ca.Function(
-        "damper_outputs",
-        [x, p],
-        [dcm_BR, omega, v, xi_dot, energy, ca.mtimes(dcm_BR.T, x[7:10])],
-        ["x", "p"],
-        ["dcm_BR", "omega_BI_B", "v", "xi_dot", "energy", "h_R"],
-    )
+    def signals(self, t: Any, x: Named, p: Named) -> Named:
+        """Velocities from the momenta, then the attitude signals."""
+        v, omega, xi_dot = damper_velocities(x, p)
+        sig = attitude_signals(t, x, omega, p["rlp_rate"])
+        return sig | {"v_B": v, "xi_dot": xi_dot, "velocities": ca.vertcat(v, omega, xi_dot)}
+
+    def derivative(self, signals: Named, u: Named, p: Named) -> tuple[Named, Named]:
+        """Momentum rates (seed eqs. 23, 25, 26), ``xi_dot`` and ``q_dot``."""
+        x = signals
+        lin, ang = vector(x, "p"), vector(x, "h")
+        v, omega, xi_dot = x["v_B"], x["omega_BI_B"], x["xi_dot"]
+        m_d = p["damper_mass"]
+        n = vector(p, "damper_axis")
+        c, J, r = _system_moments(x["xi"], p)
+        m = p["total_mass"]
+        # inertia about the instantaneous system centre of mass (parallel-axis theorem)
+        r_cm = c / m
+        J_cm = J - m * (ca.dot(r_cm, r_cm) * ca.DM.eye(3) - ca.mtimes(r_cm, r_cm.T))
+        control = vector(u, "control_torque")
+        torque = sum(environment_torques(J_cm, x["dcm_BR"], p).values(), control)
+        p_dot = -ca.cross(omega, lin)
+        h_dot = -ca.cross(omega, ang) - ca.cross(v, lin) + torque
+        pn_dot = (
+            m_d * ca.dot(ca.cross(omega, n), v + ca.cross(omega, r))
+            - p["damping"] * xi_dot
+            - p["stiffness"] * x["xi"]
+        )
+        q_dot = quaternion_rate(x["q_BR"], x["omega_BR_B"], p["quaternion_norm_gain"])
+        xdot = {f"q{k + 1}": q_dot[k] for k in range(4)}
+        xdot |= {f"p_{a}": p_dot[k] for k, a in enumerate("xyz")}
+        xdot |= {f"h_{a}": h_dot[k] for k, a in enumerate("xyz")}
+        xdot |= {"p_n": pn_dot, "xi": xi_dot}
+        momenta = ca.vertcat(lin, ang, x["p_n"])
+        energy = 0.5 * ca.dot(momenta, x["velocities"]) + 0.5 * p["stiffness"] * x["xi"] ** 2
+        h_R = ca.mtimes(x["dcm_BR"].T, ang)
+        outputs = orientation_outputs(signals)
+        outputs |= {f"omega_{a}_radps": omega[k] for k, a in enumerate("xyz")}
+        outputs |= {"damper_displacement_m": x["xi"], "damper_rate_mps": xi_dot}
+        outputs |= {"total_energy_J": energy, "angular_momentum_Nms": ca.norm_2(ang)}
+        outputs |= {f"angular_momentum_R_{a}_Nms": h_R[k] for k, a in enumerate("xyz")}
+        outputs |= {f"control_{a}_Nm": control[k] for k, a in enumerate("xyz")}
+        return xdot, outputs

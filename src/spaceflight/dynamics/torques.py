@@ -17,14 +17,80 @@ References
 from __future__ import annotations
 
 import functools
+from collections.abc import Mapping
 from typing import Any
 
 import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike
 
+from spaceflight.dynamics.layout import Layout, Variable
+
+
+def _vector_variables(prefix: str, unit: str, scale: float) -> list[Variable]:
+    return [Variable(f"{prefix}_{a}", unit, scale) for a in "xyz"]
+
+
+#: The torque environment at a fixed point of the rotating frame R (SI): ``rlp_rate``
+#: [rad/s], the primaries' ``mu_sun``, ``mu_earth`` [m^3/s^2] and the vectors from the
+#: spacecraft to them ``r_to_sun_R_x..z``, ``r_to_earth_R_x..z`` [m, R axes], the
+#: solar-pressure torque ``srp_torque_R_x..z`` [N m, R axes] and a user torque
+#: ``body_torque_B_x..z`` [N m, body axes].
+ENVIRONMENT_PARAMETERS = Layout(
+    [
+        Variable("rlp_rate", "rad/s", 2e-7),
+        Variable("mu_sun", "m**3/s**2", 1.3e20, 0.0),
+        Variable("mu_earth", "m**3/s**2", 4e14, 0.0),
+        *_vector_variables("r_to_sun_R", "m", 1.5e11),
+        *_vector_variables("r_to_earth_R", "m", 1.5e9),
+        *_vector_variables("srp_torque_R", "N*m", 1e-7),
+        *_vector_variables("body_torque_B", "N*m", 1e-7),
+    ]
+)
+
+
+def vector(values: Mapping[str, Any], prefix: str) -> Any:
+    """The 3x1 column ``[prefix_x, prefix_y, prefix_z]`` of named components."""
+    return ca.vertcat(*(values[f"{prefix}_{a}"] for a in "xyz"))
+
+
+def environment_torques(inertia_B: Any, dcm_BR: Any, p: Mapping[str, Any]) -> dict[str, Any]:
+    """The named environment torques, each 3x1 in body axes [N m].
+
+    Terms: ``gravity_gradient_sun``, ``gravity_gradient_earth`` (seed eq. 12,
+    :func:`gravity_gradient_torque`), ``solar_pressure`` (constant in R, seed eq. 13,
+    :func:`rotating_frame_fixed_torque`) and ``body_fixed`` (the user torque in B).
+
+    Parameters
+    ----------
+    inertia_B : casadi 3x3
+        Inertia tensor about the centre of mass, body axes, [kg m^2].
+    dcm_BR : casadi 3x3
+        DCM taking R components to B components.
+    p : mapping
+        :data:`ENVIRONMENT_PARAMETERS` by name, SI.
+
+    References
+    ----------
+    Langone (2003), eqs. (12)-(13); Hughes (1986), Sec. 8.1.
+    """
+    return {
+        "gravity_gradient_sun": gravity_gradient_torque(
+            inertia_B, ca.mtimes(dcm_BR, vector(p, "r_to_sun_R")), p["mu_sun"]
+        ),
+        "gravity_gradient_earth": gravity_gradient_torque(
+            inertia_B, ca.mtimes(dcm_BR, vector(p, "r_to_earth_R")), p["mu_earth"]
+        ),
+        "solar_pressure": rotating_frame_fixed_torque(dcm_BR, vector(p, "srp_torque_R")),
+        "body_fixed": body_fixed_torque(vector(p, "body_torque_B")),
+    }
+
+
 __all__ = [
+    "ENVIRONMENT_PARAMETERS",
     "body_fixed_torque",
+    "environment_torques",
+    "vector",
     "gravity_gradient_torque",
     "gravity_gradient_torque_numeric",
     "rotating_frame_fixed_torque",

@@ -1,153 +1,297 @@
-"""Integrators for the attitude models: one CasADi right-hand side, two propagators.
+"""Attitude runs on the engine, sampled on a fixed output grid.
 
-* :func:`rk4_propagator`: fixed-step classical RK4 unrolled into a single
-  ``casadi.Function`` (``fold`` over the sub-steps of one output interval, then
-  ``mapaccum`` over the output samples), so a whole run is one call. When a C compiler
-  is present the Function is code-generated and compiled once (cached on disk by the
-  hash of its source); otherwise CasADi's virtual machine runs it. The quaternion is
-  renormalised once per output interval (a projection; its drift between
-  normalisations is O(h^4) and is reported by the tests).
-* :func:`cvodes_propagate`: SUNDIALS CVODES (Adams by default, or BDF; variable order and
-  step) through
-  ``casadi.integrator`` with an output grid, for tight-tolerance reference runs.
+:func:`propagate` integrates a closed loop (:func:`spaceflight.simulate.closed_loop.
+close_loop` of an attitude model and its laws) with
+:func:`spaceflight.simulate.engine.integrate`, one engine call per output interval, and
+keeps the state and the outputs at the grid times only: a 250,000 s run at 0.05 s has
+five million steps, of which the trajectory needs 5,000. Events (the attitude
+singularities, a PID loop diverging) are located by the engine inside the step where
+they happen; a ``record`` event is kept and the run goes on, a ``stop`` or ``failure``
+event ends it at the event time, which becomes the last row.
 
-Both take the same ``f(t, x, u, p)`` Function, so simulator, sweeps (``Function.map``)
-and benchmarks integrate one model.
+The integrator of an attitude case (:func:`integrator_settings`): ``"rk4"`` is the
+engine's fixed-step RK4 at the case's ``step``; ``"cvodes"`` (the reference of the
+tests, formerly SUNDIALS CVODES) is now the engine's adaptive Dormand-Prince 5(4) at
+``rtol = atol = tolerance``.
+
+Fixed-step RK4 runs are accelerated (``accelerate=True``) by :func:`rk4_sampler`: the
+same closed-loop ``rhs`` and ``events`` Functions the engine calls, with the engine's
+RK4 step (:func:`~spaceflight.simulate.integrators.rk4_increment`), chained over whole
+output intervals and the whole run in one compiled call that watches every event
+function at every step. An output interval in which an event crosses (or the state
+stops being finite), and the first interval (where the engine checks the failure
+conditions at the start), are integrated by the engine itself, which locates the event
+inside its step and applies its action; the run then resumes from the engine's state.
+The accelerated and the engine runs agree to round-off (a test pins it): the engine
+semantics are kept, only the per-step cost of the engine's loop is not paid.
 
 References
 ----------
-.. [1] Hairer, Norsett & Wanner, *Solving Ordinary Differential Equations I*, 1993,
-   Sec. II.1 (classical Runge-Kutta).
-.. [2] Hindmarsh et al., "SUNDIALS", ACM TOMS 31(3), 2005 (CVODES).
+.. [1] Hairer, Norsett & Wanner, *Solving Ordinary Differential Equations I*, 2nd ed.,
+   1993, Sec. II.1 (classical Runge-Kutta) and II.4 (Dormand-Prince 5(4)).
 """
 
 from __future__ import annotations
 
 import functools
+import math
+from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
 
-from spaceflight.simulate.codegen import compile_function as _compile
-from spaceflight.simulate.integrators import rk4_increment
+from spaceflight.simulate.codegen import compile_function
+from spaceflight.simulate.engine import Compiled, OdeSystem, compile_system, integrate
+from spaceflight.simulate.integrators import IntegratorSettings, rk4_increment
+from spaceflight.simulate.result import Event
 
-__all__ = ["compile_function", "cvodes_propagate", "rk4_propagator", "rk4_step_function"]
+__all__ = ["AttitudeRun", "integrator_settings", "output_grid", "propagate", "rk4_sampler"]
 
 
-def rk4_step_function(f: ca.Function, quaternion_slice: slice | None = slice(0, 4)) -> ca.Function:
-    """One RK4 step ``(x, u, p, dt) -> x_next`` of the autonomous ``f(t, x, u, p)``.
+@dataclass(frozen=True)
+class AttitudeRun:
+    """Sampled outcome of :func:`propagate`.
 
-    The step is :func:`spaceflight.simulate.integrators.rk4_increment` (one RK4 in the
-    package); the attitude models are autonomous, so it is taken at t = 0.
+    Attributes
+    ----------
+    times : numpy.ndarray (n,)
+        Grid times, then the time of a terminal event if one ended the run, [s].
+    states : numpy.ndarray (n, nx)
+        States there, in the system's state layout.
+    outputs : numpy.ndarray (n, n_outputs)
+        Outputs there, columns as the system's ``output_names``.
+    events : list of Event
+        Events in order (``time_limit`` is not one: the duration is the case's).
+    failure : str or None
+        Physics failure ("t = ... s: cause").
     """
-    nx = f.size1_in(1)
-    nu = f.size1_in(2)
-    np_ = f.size1_in(3)
-    x = ca.SX.sym("x", nx)
-    u = ca.SX.sym("u", nu)
-    p = ca.SX.sym("p", np_)
-    h = ca.SX.sym("dt")
-    x_next = rk4_increment(f, 0.0, x, h, u, p)
-    return ca.Function("rk4_step", [x, u, p, h], [x_next], ["x", "u", "p", "dt"], ["x_next"])
+
+    times: np.ndarray
+    states: np.ndarray
+    outputs: np.ndarray
+    events: list[Event] = field(default_factory=list)
+    failure: str | None = None
 
 
-def _normalise_quaternion(nx: int, quaternion_slice: slice | None) -> ca.Function:
-    x = ca.SX.sym("x", nx)
-    if quaternion_slice is None:
-        return ca.Function("identity", [x], [x])
-    q = x[quaternion_slice]
-    out = ca.vertcat(x[0 : quaternion_slice.start], q / ca.norm_2(q), x[quaternion_slice.stop :])
-    return ca.Function("normalise_q", [x], [out])
-
-
-def compile_function(function: ca.Function) -> ca.Function:
-    """Compile ``function`` (``-O3``) through :func:`spaceflight.simulate.codegen.compile_function`.
-
-    Returns the compiled ``casadi.external`` Function, or ``function`` unchanged when no
-    compiler is available or compilation fails (CasADi's virtual machine then runs it).
-    """
-    return _compile(function, flags=("-O3",))[0]
-
-
-@functools.lru_cache(maxsize=32)
-def rk4_propagator(
-    f: ca.Function,
-    steps_per_sample: int,
-    n_samples: int,
-    quaternion_slice: tuple[int, int] | None = (0, 4),
-    compiled: bool = True,
-) -> ca.Function:
-    """A Function ``(x0, u, p, dt) -> X`` giving the state after each of ``n_samples``
-    output intervals of ``steps_per_sample`` RK4 steps of size ``dt`` [s].
-
-    ``X`` is ``nx x n_samples`` (the initial state is not included). ``u`` and ``p``
-    are held constant. Batches: ``rk4_propagator(...).map(n_cases)``.
-    """
-    if steps_per_sample < 1 or n_samples < 1:
-        raise ValueError(
-            f"steps_per_sample and n_samples must be >= 1, got {steps_per_sample}, {n_samples}"
-        )
-    qs = slice(*quaternion_slice) if quaternion_slice is not None else None
-    step = rk4_step_function(f, qs)
-    nx = f.size1_in(1)
-    chunk = step.fold(steps_per_sample)
-    norm = _normalise_quaternion(nx, qs)
-    x = ca.MX.sym("x", nx)
-    u = ca.MX.sym("u", f.size1_in(2))
-    p = ca.MX.sym("p", f.size1_in(3))
-    h = ca.MX.sym("dt")
-    sample = ca.Function("rk4_sample", [x, u, p, h], [norm(chunk(x, u, p, h))])
-    whole = sample.mapaccum(f"rk4_{f.name()}_{steps_per_sample}x{n_samples}", n_samples, [0], [0])
-    whole = ca.Function(
-        whole.name(), whole.mx_in(), whole.call(whole.mx_in()), ["x0", "u", "p", "dt"], ["x"]
-    )
-    return compile_function(whole) if compiled else whole
-
-
-def cvodes_propagate(
-    f: ca.Function,
-    x0: np.ndarray,
-    u: np.ndarray,
-    p: np.ndarray,
-    times: np.ndarray,
-    rtol: float = 1e-12,
-    atol: float = 1e-12,
-    method: str = "adams",
-) -> np.ndarray:
-    """Integrate ``f`` with CVODES and return the states at ``times[1:]`` (nx x n).
+def integrator_settings(integrator: str, step: float, tolerance: float, max_step: float):
+    """The engine settings of an attitude case's ``[simulation]`` section.
 
     Parameters
     ----------
-    f : casadi.Function
-        ``f(t, x, u, p) -> x_dot``.
-    x0, u, p : ndarray
-        Initial state, constant input and parameters (SI).
-    times : ndarray
-        Output times [s], increasing, ``times[0]`` the initial time.
-    rtol, atol : float
-        CVODES relative and absolute tolerances.
-    method : {"adams", "bdf"}
-        Linear multistep family: Adams-Moulton (non-stiff, the default: far more
-        accurate per step for these oscillatory problems) or BDF (stiff).
+    integrator : {"rk4", "cvodes"}
+        Fixed-step RK4, or the adaptive reference (the engine's dopri5).
+    step : float
+        RK4 step, or dopri5's first trial step, [s].
+    tolerance : float
+        dopri5 relative and absolute tolerance.
+    max_step : float
+        Largest dopri5 step, [s] (the output interval).
     """
-    nx = f.size1_in(1)
-    x = ca.SX.sym("x", nx)
-    pu = ca.SX.sym("pu", f.size1_in(2) + f.size1_in(3))
-    t = ca.SX.sym("t")
-    ode = f(t, x, pu[0 : f.size1_in(2)], pu[f.size1_in(2) :])
-    integ = ca.integrator(
-        "attitude_cvodes",
-        "cvodes",
-        {"x": x, "p": pu, "t": t, "ode": ode},
-        float(times[0]),
-        [float(v) for v in times[1:]],
-        {
-            "abstol": atol,
-            "reltol": rtol,
-            "max_num_steps": 100_000_000,
-            "linear_multistep_method": method,
-            "nonlinear_solver_iteration": ("functional" if method == "adams" else "newton"),
-        },
+    if integrator == "rk4":
+        return IntegratorSettings(method="rk4", step=step, max_steps=2**62)
+    if integrator == "cvodes":
+        return IntegratorSettings(
+            method="dopri5",
+            rtol=tolerance,
+            atol=tolerance,
+            step=step,
+            max_step=max_step,
+            min_step=1e-9,
+            max_steps=2**62,
+        )
+    raise ValueError(f"integrator must be 'rk4' or 'cvodes', got {integrator!r}")
+
+
+def output_grid(duration: float, output_interval: float, step: float) -> int:
+    """Number of output intervals; checks the grid is whole (a clear error otherwise)."""
+    n_samples = round(duration / output_interval)
+    steps = round(output_interval / step)
+    if not math.isclose(n_samples * output_interval, duration, rel_tol=1e-9) or not math.isclose(
+        steps * step, output_interval, rel_tol=1e-9
+    ):
+        raise ValueError(
+            f"simulation: duration ({duration} s) must be a whole number of output "
+            f"intervals ({output_interval} s), each a whole number of steps ({step} s)"
+        )
+    return n_samples
+
+
+def rk4_sampler(system: OdeSystem, steps_per_interval: int, n_intervals: int) -> ca.Function:
+    """The compiled RK4 run ``(t0, x0, p, h) -> (X, flags)`` of ``system``.
+
+    ``X`` (nx x n_intervals) holds the state after each output interval of
+    ``steps_per_interval`` RK4 steps of size ``h`` [s]; ``flags`` (1 x n_intervals) is
+    positive where, inside that interval, an event function of ``system`` crossed in its
+    direction (:class:`~spaceflight.simulate.events.EventSpec`, checked at every step)
+    or the state stopped being finite (checked at the interval's end: NaN propagates).
+    Steps are :func:`~spaceflight.simulate.integrators.rk4_increment` of ``system.rhs``;
+    code-generated and compiled (``-O3``) where a compiler exists.
+
+    Parameters
+    ----------
+    system : OdeSystem
+        The closed loop.
+    steps_per_interval, n_intervals : int
+        Grid of the run.
+    """
+    return _sampler(system.rhs, system.events, _directions(system), steps_per_interval, n_intervals)
+
+
+def _directions(system: OdeSystem) -> tuple[int, ...]:
+    return tuple(spec.direction for spec in system.event_specs)
+
+
+@functools.lru_cache(maxsize=16)
+def _sampler(
+    rhs: ca.Function,
+    events: ca.Function,
+    directions: tuple[int, ...],
+    steps_per_interval: int,
+    n_intervals: int,
+) -> ca.Function:
+    nx, n_p = rhs.size1_in(1), rhs.size1_in(2)
+    n_e = len(directions)
+    t, h = ca.SX.sym("t"), ca.SX.sym("h")
+    x, p = ca.SX.sym("x", nx), ca.SX.sym("p", n_p)
+    e0, flag = ca.SX.sym("e0", n_e), ca.SX.sym("flag")
+    x1 = rk4_increment(rhs, t, x, h, p)
+    e1 = events(t + h, x1, p) if n_e else ca.SX(0, 1)
+    crossed = flag
+    for j, d in enumerate(directions):
+        down = ca.logic_and(e0[j] > 0, e1[j] <= 0) if d <= 0 else 0
+        up = ca.logic_and(e0[j] < 0, e1[j] >= 0) if d >= 0 else 0
+        crossed = crossed + ca.logic_or(down, up)
+    z = ca.vertcat(t, x, e0, flag)
+    step = ca.Function("rk4_event_step", [z, p, h], [ca.vertcat(t + h, x1, e1, crossed)])
+    interval = step.fold(steps_per_interval)
+    zs, ps, hs = ca.MX.sym("z", z.numel()), ca.MX.sym("p", n_p), ca.MX.sym("h")
+    z_end = interval(zs, ps, hs)
+    # a non-finite state stays so to the interval's end (NaN propagates), where it fails
+    # |x| < 1e300 (NaN compares false) and flags the interval
+    x_end = z_end[1 : 1 + nx]
+    bad = ca.sum1(ca.if_else(ca.fabs(x_end) < 1e300, 0, 1))
+    flagged = ca.vertcat(z_end[: 1 + nx + n_e], z_end[-1] + bad)
+    # each interval starts with a clear flag; its end state and flag are the outputs
+    restart = ca.vertcat(z_end[: 1 + nx + n_e], 0)
+    sample = ca.Function("rk4_sample", [zs, ps, hs], [restart, flagged])
+    whole = sample.mapaccum("rk4_run", n_intervals, [0], [0])
+    t0, x0, pw, hw = ca.MX.sym("t0"), ca.MX.sym("x0", nx), ca.MX.sym("p", n_p), ca.MX.sym("h")
+    e_start = events(t0, x0, pw) if n_e else ca.MX(0, 1)
+    _, ends = whole(ca.vertcat(t0, x0, e_start, 0), pw, hw)
+    name = f"{rhs.name()}_rk4_{steps_per_interval}x{n_intervals}"
+    run = ca.Function(
+        name,
+        [t0, x0, pw, hw],
+        [ends[1 : 1 + nx, :], ends[-1, :]],
+        ["t0", "x0", "p", "h"],
+        ["x", "flags"],
     )
-    out = integ(x0=x0, p=np.concatenate([np.ravel(u), np.ravel(p)]))
-    return np.asarray(out["xf"])
+    return compile_function(run, flags=("-O3",))[0]
+
+
+def propagate(
+    system: OdeSystem,
+    x0: np.ndarray,
+    p0: np.ndarray,
+    duration: float,
+    output_interval: float,
+    settings: IntegratorSettings,
+    compiled: Compiled | None = None,
+    accelerate: bool = True,
+) -> AttitudeRun:
+    """Integrate ``system`` with the engine's semantics and sample every ``output_interval``.
+
+    Parameters
+    ----------
+    system : OdeSystem
+        The closed loop (``ClosedLoop.system``).
+    x0 : numpy.ndarray
+        Initial state, SI, in the system's layout.
+    p0 : numpy.ndarray
+        Parameter vector ``P`` (``ClosedLoop.nominal_vector``).
+    duration, output_interval : float
+        [s]; the duration is a whole number of intervals.
+    settings : IntegratorSettings
+        Engine settings (:func:`integrator_settings`).
+    compiled : Compiled, optional
+        The system's compiled engine Functions (built here when omitted).
+    accelerate : bool
+        Fixed-step RK4: run the event-free intervals through :func:`rk4_sampler`
+        (module docstring). False: every interval on the engine.
+
+    Returns
+    -------
+    AttitudeRun
+    """
+    c = compiled or compile_system(system, settings)
+    n = round(duration / output_interval)
+    steps = round(output_interval / settings.step)
+    fast = accelerate and settings.method == "rk4" and n > 1
+    run = _Collector(system, c, settings, output_interval, x0, p0)
+    k = 0
+    while k < n and not run.ended:
+        run.engine_interval(k)  # the first interval, or one with an event
+        k += 1
+        if not fast or run.ended or k >= n:
+            continue
+        sampler = rk4_sampler(system, steps, n - k)
+        x_fast, flags = (np.asarray(a) for a in sampler(run.t, run.x, run.p, settings.step))
+        hit = np.flatnonzero(flags.ravel() > 0.5)
+        good = int(hit[0]) if hit.size else n - k
+        for i in range(good):
+            run.append((k + i + 1) * output_interval, x_fast[:, i])
+        k += good
+    return run.finish()
+
+
+class _Collector:
+    """Grid points of a run as they are produced (engine intervals and fast stretches)."""
+
+    def __init__(
+        self,
+        system: OdeSystem,
+        compiled: Compiled,
+        settings: IntegratorSettings,
+        output_interval: float,
+        x0: np.ndarray,
+        p0: np.ndarray,
+    ) -> None:
+        self.system, self.c, self.settings = system, compiled, settings
+        self.dt = output_interval
+        self.x = np.asarray(x0, dtype=float).copy()
+        self.p = np.asarray(p0, dtype=float).copy()
+        self.t = 0.0
+        self.times, self.states, self.params = [0.0], [self.x.copy()], [self.p.copy()]
+        self.events: list[Event] = []
+        self.failure: str | None = None
+        self.ended = False
+
+    def append(self, t: float, x: np.ndarray) -> None:
+        self.t, self.x = t, np.asarray(x, dtype=float).copy()
+        self.times.append(t)
+        self.states.append(self.x.copy())
+        self.params.append(self.p.copy())
+
+    def engine_interval(self, k: int) -> None:
+        """Integrate output interval k (from the current point) on the engine."""
+        t_next = (k + 1) * self.dt
+        run = integrate(
+            self.system, self.x, self.p, t_next, self.settings, t0=self.t, compiled=self.c
+        )
+        ended = [e for e in run.events if e.name != "time_limit"]
+        self.events.extend(ended)
+        self.failure = run.failure
+        stop_names = {s.name for s in self.system.event_specs if s.action in ("stop", "goto")}
+        stopped = self.failure is None and bool(ended) and ended[-1].name in stop_names
+        t_end = float(run.times[-1])
+        if t_end < t_next - 1e-9 * max(1.0, t_next) and not (self.failure or stopped):
+            self.failure = f"t = {t_end:.6g} s: the integration ended before {t_next:.6g} s"
+        self.p = run.parameters[-1].copy()
+        if len(run.times) > 1:
+            self.append(t_end, run.states[-1])
+        self.ended = self.failure is not None or stopped
+
+    def finish(self) -> AttitudeRun:
+        t, x, p = np.asarray(self.times), np.asarray(self.states), np.asarray(self.params)
+        y = np.asarray(self.c.outputs.map(len(t))(t, x.T, p.T)).T
+        return AttitudeRun(t, x, y, self.events, self.failure)
