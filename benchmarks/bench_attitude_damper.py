@@ -3,9 +3,12 @@
 Side by side in one run:
 
 * ``spaceflight``: the ``isee3-damper`` case (rigid body + particle damper in Hughes'
-  momentum form, gravity gradient of Sun and Earth, solar-pressure torque), compiled RK4
-  at h = 0.05 s. Its accuracy is checked against a run at h = 0.0125 s: the figure needs
-  the nutation angle to about 0.01 deg.
+  momentum form, gravity gradient of Sun and Earth, solar-pressure torque) built as a
+  closed loop and run with the engine's semantics at RK4 h = 0.05 s: the event-free
+  output intervals in one compiled call, the rest on the engine
+  (:mod:`spaceflight.simulate.attitude_integrators`); ``--engine-only`` also times every
+  interval on the engine's own loop. Its accuracy is checked against a run at
+  h = 0.0125 s: the figure needs the nutation angle to about 0.01 deg.
 * Basilisk (``pip install bsk``, not a dependency of spaceflight): ``Spacecraft`` hub with
   the same mass and inertia, ``GravityGradientEffector`` (Earth) and, unless
   ``--rigid-only``, its ``LinearSpringMassDamper`` with the same particle, spring,
@@ -14,7 +17,7 @@ Side by side in one run:
 Usage::
 
     python benchmarks/bench_attitude_damper.py [--duration 250000] [--rigid-only]
-        [--bsk-site /tmp/bsk_site]
+        [--bsk-site /tmp/bsk_site] [--engine-only] [--skip-accuracy]
 
 Basilisk is imported from the environment or from ``--bsk-site`` (a ``pip install
 --target`` directory, used here so that bsk's pinned matplotlib/pandas do not replace the
@@ -30,29 +33,29 @@ import time
 
 import numpy as np
 
-from spaceflight.dynamics.damper import damper_function, damper_outputs_function
 from spaceflight.io.casefile import load_case
-from spaceflight.simulate.attitude import (
-    damper_parameters,
-    initial_damper_state,
-    nutation_angle,
-    propagate,
-)
+from spaceflight.simulate.attitude_build import build_attitude
+from spaceflight.simulate.attitude_integrators import integrator_settings, propagate
+from spaceflight.simulate.engine import compile_system
 
 STEP = 0.05
 OUTPUT = 50.0
 
 
-def run_spaceflight(duration: float, step: float = STEP) -> tuple[float, np.ndarray, np.ndarray]:
-    case = load_case("isee3-damper")
-    p = damper_parameters(case)
-    x0 = initial_damper_state(case, p)
-    # compile outside the timed region is NOT done: the first call includes code
-    # generation and compilation unless the on-disk cache holds it; report both
+def run_spaceflight(
+    duration: float, step: float = STEP, accelerate: bool = True
+) -> tuple[float, np.ndarray, np.ndarray]:
+    """Wall time [s], sample times [s] and nutation [deg] of the damper case.
+
+    Building and compiling are inside the timed region: the first call includes code
+    generation and compilation unless the on-disk cache holds it; both are reported.
+    """
     start = time.perf_counter()
-    run = propagate(damper_function(), x0, p, duration, OUTPUT, step)
-    dcm = np.asarray(damper_outputs_function().map(len(run.times))(run.states.T, p)[0])
-    nut = np.degrees(nutation_angle(dcm.T.reshape(-1, 3, 3).transpose(0, 2, 1)))
+    b = build_attitude(load_case("isee3-damper"))
+    settings = integrator_settings("rk4", step, 1e-11, OUTPUT)
+    compiled = compile_system(b.loop.system, settings)
+    run = propagate(b.loop.system, b.x0, b.p0, duration, OUTPUT, settings, compiled, accelerate)
+    nut = run.outputs[:, b.loop.system.output_names.index("nutation_angle_deg")]
     wall = time.perf_counter() - start
     return wall, run.times, nut
 
@@ -117,6 +120,7 @@ def main() -> None:
     parser.add_argument("--rigid-only", action="store_true")
     parser.add_argument("--bsk-site", default="/tmp/bsk_site")
     parser.add_argument("--skip-accuracy", action="store_true")
+    parser.add_argument("--engine-only", action="store_true")
     args = parser.parse_args()
     sys.path.append(args.bsk_site)
 
@@ -126,6 +130,13 @@ def main() -> None:
         f"spaceflight  isee3-damper {args.duration:.0f} s, RK4 h={STEP} s: "
         f"{cold:.2f} s (first call, incl. compile if not cached), {warm:.2f} s (warm)"
     )
+    if args.engine_only:
+        engine, _, nut_engine = run_spaceflight(args.duration, accelerate=False)
+        print(
+            f"  every interval on the engine's loop: {engine:.2f} s "
+            f"(ratio {engine / warm:.2f}x; max |nutation difference| "
+            f"{float(np.max(np.abs(nut_engine - nut))):.1e} deg)"
+        )
     print(f"  nutation: start {nut[0]:.4f} deg, end {nut[-1]:.4f} deg")
     if not args.skip_accuracy:
         _, _, ref = run_spaceflight(args.duration, STEP / 4.0)

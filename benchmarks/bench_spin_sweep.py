@@ -3,8 +3,8 @@
 Target (issue 3 §7): under 60 s on the 2-core CI machine. Times, in one run, the shipped
 case over all cores and the same sweep on one core, and prints both, the ratio and the
 target check. A plain-baseline comparison is included: SciPy's ``solve_ivp`` (DOP853,
-rtol 1e-10) calling the same CasADi right-hand side, for the 20 rpm case only, with its
-time scaled to the 40 cases.
+rtol 1e-10) calling the same compiled closed-loop right-hand side the engine integrates,
+for the 20 rpm case only, with its time scaled to the 40 cases.
 
 Usage::
 
@@ -19,9 +19,8 @@ import time
 import numpy as np
 
 from spaceflight.analysis.attitude_sweeps import spin_rate_sweep
-from spaceflight.dynamics.attitude import rigid_body_function
 from spaceflight.io.casefile import load_case
-from spaceflight.simulate.attitude import initial_rigid_state, rigid_body_parameters
+from spaceflight.simulate.attitude_build import build_attitude
 
 TARGET_S = 60.0
 
@@ -31,14 +30,14 @@ def scipy_one_case(case) -> float:
 
     rate = max(case.sweep.spin_rates)
     c = case.model_copy(update={"initial": case.initial.model_copy(update={"spin_rate": rate})})
-    f = rigid_body_function()
-    p = rigid_body_parameters(c)
-    u = np.zeros(3)
+    b = build_attitude(c)
+    f = b.loop.system.rhs
+    p = b.p0
     start = time.perf_counter()
     solve_ivp(
-        lambda t, x: np.asarray(f(t, x, u, p)).ravel(),
+        lambda t, x: np.asarray(f(t, x, p)).ravel(),
         (0.0, case.simulation.duration),
-        initial_rigid_state(c),
+        b.x0,
         method="DOP853",
         rtol=1e-10,
         atol=1e-12,
