@@ -14,7 +14,9 @@ import pytest
 from spaceflight.io.casefile import load_case
 from spaceflight.mission.initial_state import initial_state
 from spaceflight.mission.point_mass import PointMassCase
-from spaceflight.simulate.engine import Integration, compile_system, integrate
+from spaceflight.simulate import cloop
+from spaceflight.simulate.batch import integrate_batch
+from spaceflight.simulate.engine import Integration, compile_system, integrate, loop_config
 from spaceflight.simulate.point_mass import settings_of
 from spaceflight.simulate.point_mass_build import build_system
 
@@ -99,3 +101,41 @@ def test_fewer_rejected_steps_and_none_after_the_stop_event() -> None:
     # point (the step that crossed it is discarded) and nothing after it
     assert run.steps_attempted == (run.times.size - 2) + run.steps_rejected + 1
     assert run.times[-1] == run.events[-1].time_s
+
+
+def test_paused_and_resumed_driver_gives_the_same_run() -> None:
+    # a history buffer of 16 points pauses the driver about every 13 steps; progress()
+    # pauses it every 1024 attempts: the run must not notice
+    case = load_case("hermes-aoa-only")
+    fns, settings, x0, p = _setup(case)
+    compiled = compile_system(fns, settings)
+    if compiled.backend != "c":
+        pytest.skip("no C compiler: the driver is not built")
+    cfg = loop_config(fns, compiled, settings, case.events.max_time)
+    whole = compiled.loop.run(cfg, x0, p, 0.0)
+    seen: list[float] = []
+    pieces = compiled.loop.run(cfg, x0, p, 0.0, progress=seen.append, capacity=16)
+    np.testing.assert_array_equal(whole.times, pieces.times)
+    np.testing.assert_array_equal(whole.states, pieces.states)
+    assert whole.events == pieces.events
+    assert seen == sorted(seen) and len(seen) >= whole.times.size // 16
+
+
+def test_batch_runs_with_more_events_than_slots_are_repeated_singly(monkeypatch) -> None:
+    d = load_case("hermes-aoa-bank").model_dump()
+    d["guidance"]["bank"].update(
+        reversal_deadband=math.radians(10.0),
+        reversal_target_latitude=math.radians(-12.0),
+        reversal_target_longitude=math.radians(-60.0),
+    )
+    case = PointMassCase.model_validate(d)
+    fns, settings, x0, p = _setup(case)
+    compiled = compile_system(fns, settings)
+    x, pp = np.tile(x0, (2, 1)), np.tile(p, (2, 1))
+    full = integrate_batch(fns, x, pp, case.events.max_time, settings, compiled)
+    monkeypatch.setattr(cloop, "BATCH_EVENT_SLOTS", 3)
+    few = integrate_batch(fns, x, pp, case.events.max_time, settings, compiled)
+    assert len(full.events[0]) > 3
+    assert few.events == full.events
+    np.testing.assert_array_equal(few.end_state, full.end_state)
+    np.testing.assert_array_equal(few.peak_outputs, full.peak_outputs)

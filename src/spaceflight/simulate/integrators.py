@@ -12,8 +12,11 @@ one right-hand side.
 Step-function signature (all integrators):
 
 ``step(z, p, t_end, tol) -> (z_next, record)`` with ``z = [t, h, x...]`` (time [s],
-next step size [s], state), ``tol = [rtol, atol]``, and ``record = [t_next, x_next...,
-accepted, h_taken]``. Steps never cross ``t_end``; at ``t_end`` they become no-ops.
+next step size [s], state), followed by the method's carried state if it has one
+(dopri5: the derivative for first-same-as-last and the PI controller's memory, see
+:mod:`spaceflight.simulate.dopri5`), ``tol = [rtol, atol]``, and ``record = [t_next,
+x_next..., accepted, h_taken]``. Steps never cross ``t_end``; at ``t_end`` they become
+no-ops.
 """
 
 from __future__ import annotations
@@ -129,10 +132,9 @@ def _stages(f: ca.Function, t, x, p, h, a_rows, c):
 def step_function(f: ca.Function, settings: IntegratorSettings) -> ca.Function:
     """One integrator step as a ``casadi.Function`` (signature in the module docstring).
 
-    dopri5: 5th-order solution propagated (local extrapolation), error estimated from
-    the embedded 4th-order solution with the mixed norm of Hairer et al. (1993),
-    eq. II.4.11, and the step adapted by
-    :math:`h_{new} = h\\min(2, \\max(0.2, 0.9\\,err^{-1/5}))`, bounded by ``max_step``.
+    dopri5: :func:`spaceflight.simulate.dopri5.step_function` (first same as last, PI
+    step-size controller; its carried state is made by
+    :func:`spaceflight.simulate.dopri5.carry_function`).
     rk4: the classical fourth-order Runge-Kutta method with the fixed step ``h``.
 
     References
@@ -142,6 +144,10 @@ def step_function(f: ca.Function, settings: IntegratorSettings) -> ca.Function:
     """
     if settings.method == "dop853":
         return dop853.step_function(f, settings)
+    if settings.method == "dopri5":
+        from spaceflight.simulate import dopri5  # it builds on this module's tableau
+
+        return dopri5.step_function(f, settings)
     nx = f.size1_in(1)
     z = ca.SX.sym("z", nx + 2)
     p = ca.SX.sym("p", f.size1_in(2))
@@ -149,27 +155,9 @@ def step_function(f: ca.Function, settings: IntegratorSettings) -> ca.Function:
     tol = ca.SX.sym("tol", 2)
     t, h_try, x = z[0], z[1], z[2:]
     h = ca.fmax(ca.fmin(h_try, t_end - t), 0.0)
-    if settings.method == "rk4":
-        x_new = rk4_increment(f, t, x, h, p)
-        z_next = ca.vertcat(t + h, h_try, x_new)
-        record = ca.vertcat(t + h, x_new, 1.0, h)
-    else:
-        ks = _stages(f, t, x, p, h, _A, _C)
-        x5 = x
-        x4 = x
-        for b5, b4, k in zip(_B5, _B4, ks, strict=True):
-            x5 = x5 + h * b5 * k
-            x4 = x4 + h * b4 * k
-        scale = tol[1] + tol[0] * ca.fmax(ca.fabs(x), ca.fabs(x5))
-        err = ca.sqrt(ca.sumsqr((x5 - x4) / scale) / nx)
-        accepted = err <= 1.0
-        factor = ca.fmin(2.0, ca.fmax(0.2, 0.9 * (err + 1e-16) ** (-0.2)))
-        # after a step shortened to hit t_end, h_try is kept for the next call
-        h_next = ca.if_else(h > 0, ca.fmin(settings.max_step, h * factor), h_try)
-        t_new = ca.if_else(accepted, t + h, t)
-        x_new = ca.if_else(accepted, x5, x)
-        z_next = ca.vertcat(t_new, h_next, x_new)
-        record = ca.vertcat(t_new, x_new, accepted, h)
+    x_new = rk4_increment(f, t, x, h, p)  # rk4
+    z_next = ca.vertcat(t + h, h_try, x_new)
+    record = ca.vertcat(t + h, x_new, 1.0, h)
     return ca.Function(
         "step",
         [z, p, t_end, tol],
