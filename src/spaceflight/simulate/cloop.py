@@ -29,6 +29,7 @@ from spaceflight.simulate import driver_c
 from spaceflight.simulate.codegen import cache_dir, compiler
 from spaceflight.simulate.loop import (
     BATCH_EVENT_SLOTS,
+    COUNTERS,
     LoopConfig,
     RawBatch,
     RawRun,
@@ -244,26 +245,29 @@ class CompiledLoop:
             for i0 in starts:
                 work(i0)
         o = cfg.offsets()
-        fields = [raw_from_state(cfg, states[i]) for i in range(m)]
-        status = states[:, o["cnt"] + 3]
-        end = np.array([f["end"] for f in fields])
-        end[status != driver_c.DONE] = -1
+        cnt = states[:, o["cnt"] : o["cnt"] + len(COUNTERS)]
+
+        def counter(name: str) -> np.ndarray:
+            return cnt[:, COUNTERS.index(name)].copy()
+
+        end = counter("end").astype(int)
+        end[counter("status") != driver_c.DONE] = -1
         return RawBatch(
             end_time=states[:, o["t"]].copy(),
             end_state=states[:, o["x"] : o["x"] + cfg.nx].copy(),
             end_parameters=states[:, o["p"] : o["p"] + cfg.np].copy(),
             end=end,
-            fail=np.array([f["fail"] for f in fields]),
-            fail_time=np.array([f["fail_time"] for f in fields]),
-            fail_step=np.array([f["fail_step"] for f in fields]),
-            fail_event=np.array([f["fail_event"] for f in fields]),
+            fail=counter("fail").astype(int),
+            fail_time=counter("fail_time"),
+            fail_step=counter("fail_step"),
+            fail_event=counter("fail_event").astype(int),
             events=[
                 [(int(eidx[i, k]), float(et[i, k])) for k in range(int(n_ev[i]))]
                 for i in range(m)
             ],
             peaks=peaks[:, : 2 * nref].reshape(m, nref, 2),
-            ymax=np.array([f["ymax"] for f in fields]).reshape(m, cfg.ny),
-            tmax=np.array([f["tmax"] for f in fields]).reshape(m, cfg.ny),
+            ymax=states[:, o["ymax"] : o["ymax"] + cfg.ny].copy(),
+            tmax=states[:, o["tmax"] : o["tmax"] + cfg.ny].copy(),
             end_outputs=yend[:, : cfg.ny],
-            rejected=np.array([f["rejected"] for f in fields]),
+            rejected=counter("rejected").astype(int),
         )

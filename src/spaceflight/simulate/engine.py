@@ -173,13 +173,17 @@ def compile_system(
     """
     fns = method_functions(system, settings)
     library = build_library(fns) if codegen else None
+    failed = "vm: driver compilation failed"
     if library is not None:
-        c_loop = CompiledLoop(library)
-        fns = {n: (c_loop.external(n) if f is not None else None) for n, f in fns.items()}
-        backend = "c"
-    else:
+        try:
+            c_loop = CompiledLoop(library)
+            fns = {n: (c_loop.external(n) if f is not None else None) for n, f in fns.items()}
+            backend = "c"
+        except (OSError, RuntimeError):  # a library that cannot be loaded: run the VM
+            library, failed = None, "vm: driver library could not be loaded"
+    if library is None:
         _, backend = compile_function(system.events, codegen)
-        backend = backend if backend.startswith("vm") else "vm: driver compilation failed"
+        backend = backend if backend.startswith("vm") else failed
     loop = c_loop if library is not None and driver else PyLoop(fns)
     nx = system.rhs.size1_in(1)
     return Compiled(

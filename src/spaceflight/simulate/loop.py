@@ -43,7 +43,7 @@ PEAK_TOLERANCE = 1e-3
 #: event slots per run in a batch (more: the run is repeated as a single run)
 BATCH_EVENT_SLOTS = 32
 #: number of loop counters (driver_c's C_N) and their positions
-_COUNTERS = ("attempts", "rejected", "streak", "status", "started", "end", "fail",
+COUNTERS = ("attempts", "rejected", "streak", "status", "started", "end", "fail",
              "fail_event", "fail_time", "fail_step", "segments")
 
 
@@ -69,7 +69,7 @@ class LoopConfig:
     def state_size(self) -> int:
         """Length of the flat loop state (``driver_c``'s ``st_size``)."""
         pt = 1 + self.nx + self.np
-        return (2 + self.nx + self.ns + self.np + 2 * self.ne + len(_COUNTERS)
+        return (2 + self.nx + self.ns + self.np + 2 * self.ne + len(COUNTERS)
                 + 2 * self.ny + len(self.refine) * (2 + 3 * pt) + pt)
 
     def offsets(self) -> dict[str, int]:
@@ -80,13 +80,13 @@ class LoopConfig:
         o["e"] = o["p"] + self.np
         o["armed"] = o["e"] + self.ne
         o["cnt"] = o["armed"] + self.ne
-        o["ymax"] = o["cnt"] + len(_COUNTERS)
+        o["ymax"] = o["cnt"] + len(COUNTERS)
         o["tmax"] = o["ymax"] + self.ny
         return o
 
     def counter(self, state: np.ndarray, name: str) -> float:
         """One loop counter of a flat state."""
-        return float(state[self.offsets()["cnt"] + _COUNTERS.index(name)])
+        return float(state[self.offsets()["cnt"] + COUNTERS.index(name)])
 
 
 def make_config(
