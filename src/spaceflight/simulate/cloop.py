@@ -18,6 +18,7 @@ import os
 import shutil
 import subprocess
 import tempfile
+import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -226,6 +227,7 @@ class CompiledLoop:
         peaks = np.zeros((m, 2 * max(nref, 1)))
         yend = np.zeros((m, max(cfg.ny, 1)))
         done = [0]
+        lock = threading.Lock()
 
         def work(i0: int) -> None:
             i1 = min(i0 + block, m)
@@ -233,9 +235,10 @@ class CompiledLoop:
                                        eidx, et, n_ev, peaks, yend)
             if code < 0:
                 raise MemoryError("the integration driver could not allocate its work arrays")
-            done[0] += i1 - i0
-            if progress is not None:
-                progress(done[0], m)
+            with lock:  # progress() is called from the worker threads one at a time
+                done[0] += i1 - i0
+                if progress is not None:
+                    progress(done[0], m)
 
         starts = range(0, m, block)
         if threads > 1 and m > block:
