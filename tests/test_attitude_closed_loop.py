@@ -152,3 +152,19 @@ def test_symbolic_euler_angles_match_the_frames_extraction(sequence):
             dcm, sequence, singularity_tolerance=SINGULARITY_TOLERANCE, allow_singular=True
         )
         assert np.allclose(np.exp(1j * ours), np.exp(1j * ref), atol=1e-12), (a, ours, ref)
+
+
+def test_accelerated_run_resumes_after_a_record_event_as_the_engine_does():
+    # a record event mid-run (the 3-1-3 band at t = 9.9 s of the slow turn): the run
+    # resumes after the engine's interval in power-of-two blocks, then the engine's tail;
+    # events, grid and states equal to the engine-only run (1e-12 rad, rad/s)
+    theta0, w = 1e-6, 1e-7
+    case = _turning(InitialSection(euler_313=[0.0, theta0, 0.0], omega_BI_B=[-w, 0.0, 0.0]))
+    b = build_attitude(case)
+    settings = integrator_settings("rk4", 0.01, 1e-11, 1.0)
+    fast = propagate(b.loop.system, b.x0, b.p0, 20.0, 1.0, settings, accelerate=True)
+    slow = propagate(b.loop.system, b.x0, b.p0, 20.0, 1.0, settings, accelerate=False)
+    assert [e.name for e in fast.events] == [e.name for e in slow.events]
+    assert fast.events[0].time_s == pytest.approx(slow.events[0].time_s, abs=1e-9)
+    assert fast.times == pytest.approx(slow.times, abs=1e-9)
+    assert np.max(np.abs(fast.states - slow.states)) < 1e-12

@@ -21,7 +21,9 @@ output intervals and the whole run in one compiled call that watches every event
 function at every step. An output interval in which an event crosses (or the state
 stops being finite), and the first interval (where the engine checks the failure
 conditions at the start), are integrated by the engine itself, which locates the event
-inside its step and applies its action; the run then resumes from the engine's state.
+inside its step and applies its action; the run then resumes from the engine's state
+(in blocks of a power of two intervals, so that a run with many events compiles a few
+block lengths only).
 The accelerated and the engine runs agree to round-off (a test pins it): the engine
 semantics are kept, only the per-step cost of the engine's loop is not paid.
 
@@ -229,19 +231,29 @@ def propagate(
     fast = accelerate and settings.method == "rk4" and n > 1
     run = _Collector(system, c, settings, output_interval, x0, p0)
     k = 0
+    resumed = False  # after an event, fast blocks are powers of two (bounded compiles)
     while k < n and not run.ended:
-        run.engine_interval(k)  # the first interval, or one with an event
+        run.engine_interval(k)  # the first interval, one with an event, or a short tail
         k += 1
-        if not fast or run.ended or k >= n:
-            continue
-        sampler = rk4_sampler(system, steps, n - k)
-        x_fast, flags = (np.asarray(a) for a in sampler(run.t, run.x, run.p, settings.step))
-        hit = np.flatnonzero(flags.ravel() > 0.5)
-        good = int(hit[0]) if hit.size else n - k
-        for i in range(good):
-            run.append((k + i + 1) * output_interval, x_fast[:, i])
-        k += good
+        while fast and not run.ended and k < n:
+            size = n - k if not resumed else 2 ** int(math.log2(n - k))
+            if resumed and size < _SHORTEST_BLOCK:
+                break
+            sampler = rk4_sampler(system, steps, size)
+            x_fast, flags = (np.asarray(a) for a in sampler(run.t, run.x, run.p, settings.step))
+            hit = np.flatnonzero(flags.ravel() > 0.5)
+            good = int(hit[0]) if hit.size else size
+            for i in range(good):
+                run.append((k + i + 1) * output_interval, x_fast[:, i])
+            k += good
+            if hit.size:
+                resumed = True
+                break
     return run.finish()
+
+
+#: after an event, shorter stretches than this many intervals are left to the engine
+_SHORTEST_BLOCK = 16
 
 
 class _Collector:
