@@ -16,7 +16,7 @@ from spaceflight.mission.initial_state import initial_state
 from spaceflight.mission.point_mass import PointMassCase
 from spaceflight.simulate import cloop
 from spaceflight.simulate.batch import integrate_batch
-from spaceflight.simulate.engine import Integration, compile_system, integrate, loop_config
+from spaceflight.simulate.engine import Integration, compile_system, integrate, loop_config, peak
 from spaceflight.simulate.point_mass import settings_of
 from spaceflight.simulate.point_mass_build import build_system
 
@@ -139,3 +139,20 @@ def test_batch_runs_with_more_events_than_slots_are_repeated_singly(monkeypatch)
     assert few.events == full.events
     np.testing.assert_array_equal(few.end_state, full.end_state)
     np.testing.assert_array_equal(few.peak_outputs, full.peak_outputs)
+
+
+@pytest.mark.parametrize("driver", [True, False])
+def test_peaks_refined_in_the_loop_are_engine_peaks(driver: bool) -> None:
+    case = load_case("hermes-aoa-bank")
+    fns, settings, x0, p = _setup(case)
+    compiled = compile_system(fns, settings, driver=driver)
+    names = ("heat_flux_W_m2", "dynamic_pressure_Pa")
+    tracked = integrate(fns, x0, p, case.events.max_time, settings, compiled=compiled,
+                        refine=names)
+    plain = integrate(fns, x0, p, case.events.max_time, settings, compiled=compiled)
+    np.testing.assert_array_equal(tracked.times, plain.times)  # tracking changes no step
+    for name in names:
+        value, time = peak(fns, plain, name, compiled)
+        assert tracked.peaks[name][0] == pytest.approx(value, rel=1e-12)
+        assert tracked.peaks[name][1] == pytest.approx(time, rel=1e-12)
+        assert peak(fns, tracked, name, compiled) == tracked.peaks[name]

@@ -62,7 +62,8 @@ class Integration:
     ``parameters[k]`` is the parameter vector in force on segment k (a ``flip`` event
     starts a new segment). ``failure`` is None or "t = ... s: cause".
     ``steps_rejected`` and ``steps_attempted`` count the step attempts (accepted and
-    rejected) the loop made.
+    rejected) the loop made; ``peaks`` maps each output named in :func:`integrate`'s
+    ``refine`` to its peak (value, time [s]) located between the steps.
     """
 
     times: np.ndarray
@@ -74,6 +75,7 @@ class Integration:
     steps_rejected: int = 0
     extras: dict = field(default_factory=dict)
     steps_attempted: int = 0
+    peaks: dict[str, tuple[float, float]] = field(default_factory=dict)
 
 
 @dataclass
@@ -266,6 +268,8 @@ def integrate(
     t0: float = 0.0,
     progress: Callable[[float], None] | None = None,
     compiled: Compiled | None = None,
+    *,
+    refine: tuple[str, ...] = (),
 ) -> Integration:
     """Integrate ``system`` from ``(t0, x0)`` until a stop event, a failure or ``t_max``.
 
@@ -295,6 +299,9 @@ def integrate(
         ``progress(t)`` every 1024 step attempts, t in [s].
     compiled : Compiled, optional
         Pre-built Functions (:func:`compile_system`); built here when omitted.
+    refine : tuple of str
+        Output names whose peaks the loop tracks and locates between steps
+        (``Integration.peaks``; :func:`peak` then starts from them).
 
     Returns
     -------
@@ -303,7 +310,7 @@ def integrate(
     """
     c = compiled or compile_system(system, settings)
     x0 = np.asarray(x0, dtype=float)
-    cfg = loop_config(system, c, settings, t_max)
+    cfg = loop_config(system, c, settings, t_max, refine=tuple(refine))
     raw = c.loop.run(cfg, x0, np.asarray(p0, dtype=float), float(t0), progress)
     failure = None
     if raw.end == driver_c.END_FAILURE:
@@ -319,6 +326,7 @@ def integrate(
         failure=failure,
         steps_rejected=raw.rejected,
         steps_attempted=raw.attempts,
+        peaks={n: (float(v), float(t)) for n, (v, t) in zip(refine, raw.peaks, strict=True)},
     )
 
 
@@ -379,7 +387,9 @@ def peak(
     The candidates are the largest value at the integrator's accepted points and, when
     given, the largest sampled value; around each, the output along the integrator's own
     step (:func:`~spaceflight.simulate.integrators.single_step_function`) is maximised
-    over the neighbouring steps by golden-section search to 1 ms.
+    over the neighbouring steps by golden-section search to 1 ms. When the run was
+    integrated with ``refine`` naming this output, the first candidate comes refined from
+    the compiled loop (``run.peaks``; the same search, as batches do it).
 
     Parameters
     ----------
@@ -403,7 +413,6 @@ def peak(
     col = system.output_names.index(name)
     n = run.times.size
     p_k = np.stack([run.parameters[s] for s in run.segment], axis=1)
-    values = np.asarray(outputs.map(n)(run.times, run.states.T, p_k))[col]
 
     def at(t: float) -> float:
         k = int(np.clip(np.searchsorted(run.times, t, side="right") - 1, 0, n - 1))
@@ -411,10 +420,14 @@ def peak(
         x = single(run.times[k], run.states[k], p, t - run.times[k])
         return float(outputs(t, x, p)[col])
 
-    candidates = [float(run.times[int(np.argmax(values))])]
+    if name in run.peaks:  # the accepted-point candidate, refined by the driver already
+        best, candidates = run.peaks[name], []
+    else:
+        values = np.asarray(outputs.map(n)(run.times, run.states.T, p_k))[col]
+        candidates = [float(run.times[int(np.argmax(values))])]
+        best = (float(values.max()), float(run.times[int(np.argmax(values))]))
     if sampled is not None and len(sampled[0]):
         candidates.append(float(sampled[0][int(np.argmax(sampled[1]))]))
-    best = (float(values.max()), float(run.times[int(np.argmax(values))]))
     for t_c in candidates:
         k = int(np.searchsorted(run.times, t_c))
         lo, hi = run.times[max(k - 1, 0)], run.times[min(k + 1, n - 1)]
