@@ -39,11 +39,11 @@ from spaceflight.simulate.attitude_build import (
     rigid_body_parameters,
 )
 from spaceflight.simulate.attitude_integrators import (
+    compiled_system,
     integrator_settings,
     output_grid,
     propagate,
 )
-from spaceflight.simulate.engine import compile_system
 from spaceflight.simulate.result import Result, make_summary
 
 __all__ = [
@@ -107,7 +107,7 @@ def _spin_chunk(case: AttitudeCase, rates: Sequence[float]) -> list[tuple[float,
     settings = integrator_settings(sim.integrator, sim.step, sim.tolerance, sim.output_interval)
     built = build_attitude(case, euler_events=False)  # the sweep reads the nutation only
     system = built.loop.system
-    compiled = compile_system(system, settings)
+    compiled = compiled_system(system, settings)
     column = system.output_names.index("nutation_angle_deg")
     threshold = case.sweep.threshold_angle  # type: ignore[union-attr]
     out = []

@@ -47,7 +47,14 @@ from spaceflight.simulate.engine import Compiled, OdeSystem, compile_system, int
 from spaceflight.simulate.integrators import IntegratorSettings, rk4_increment
 from spaceflight.simulate.result import Event
 
-__all__ = ["AttitudeRun", "integrator_settings", "output_grid", "propagate", "rk4_sampler"]
+__all__ = [
+    "AttitudeRun",
+    "compiled_system",
+    "integrator_settings",
+    "output_grid",
+    "propagate",
+    "rk4_sampler",
+]
 
 
 @dataclass(frozen=True)
@@ -136,21 +143,47 @@ def rk4_sampler(system: OdeSystem, steps_per_interval: int, n_intervals: int) ->
     steps_per_interval, n_intervals : int
         Grid of the run.
     """
-    return _sampler(system.rhs, system.events, _directions(system), steps_per_interval, n_intervals)
+    return _sampler(_Structure.of(system), steps_per_interval, n_intervals)
 
 
-def _directions(system: OdeSystem) -> tuple[int, ...]:
-    return tuple(spec.direction for spec in system.event_specs)
+@dataclass(frozen=True, eq=False)
+class _Structure:
+    """A system keyed by its Functions' serialised form: closed loops built afresh for
+    each case of a sweep share their compiled Functions (a bounded cache, no recompiling
+    or reloading per run)."""
+
+    key: tuple[str, ...]
+    system: OdeSystem
+
+    @classmethod
+    def of(cls, system: OdeSystem) -> _Structure:
+        specs = repr(system.event_specs)
+        fns = (system.rhs, system.events, system.outputs)
+        return cls((*(f.serialize() for f in fns), specs), system)
+
+    def __hash__(self) -> int:
+        return hash(self.key)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, _Structure) and other.key == self.key
+
+
+@functools.lru_cache(maxsize=8)
+def _compiled(structure: _Structure, settings: IntegratorSettings) -> Compiled:
+    return compile_system(structure.system, settings)
+
+
+def compiled_system(system: OdeSystem, settings: IntegratorSettings) -> Compiled:
+    """The engine's compiled Functions of ``system`` (:func:`~spaceflight.simulate.engine.
+    compile_system`), shared by every system with the same Functions and events."""
+    return _compiled(_Structure.of(system), settings)
 
 
 @functools.lru_cache(maxsize=16)
-def _sampler(
-    rhs: ca.Function,
-    events: ca.Function,
-    directions: tuple[int, ...],
-    steps_per_interval: int,
-    n_intervals: int,
-) -> ca.Function:
+def _sampler(structure: _Structure, steps_per_interval: int, n_intervals: int) -> ca.Function:
+    system = structure.system
+    rhs, events = system.rhs, system.events
+    directions = tuple(spec.direction for spec in system.event_specs)
     nx, n_p = rhs.size1_in(1), rhs.size1_in(2)
     n_e = len(directions)
     t, h = ca.SX.sym("t"), ca.SX.sym("h")
@@ -216,7 +249,7 @@ def propagate(
     settings : IntegratorSettings
         Engine settings (:func:`integrator_settings`).
     compiled : Compiled, optional
-        The system's compiled engine Functions (built here when omitted).
+        The system's compiled engine Functions (:func:`compiled_system` when omitted).
     accelerate : bool
         Fixed-step RK4: run the event-free intervals through :func:`rk4_sampler`
         (module docstring). False: every interval on the engine.
@@ -225,7 +258,7 @@ def propagate(
     -------
     AttitudeRun
     """
-    c = compiled or compile_system(system, settings)
+    c = compiled or compiled_system(system, settings)
     n = round(duration / output_interval)
     steps = round(output_interval / settings.step)
     fast = accelerate and settings.method == "rk4" and n > 1
