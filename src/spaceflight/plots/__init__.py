@@ -10,7 +10,8 @@ To add a figure set for a new kind, write a module with a function
 ``plot_<kind>(result: Result, out_dir: Path) -> list[Path]`` and add it to
 :data:`PLOTTERS`. Place labels with :mod:`spaceflight.plots.annotate` (event names above
 the axes, peak labels on the side with room, map labels kept apart) and draw angle
-histories with the rules of :mod:`spaceflight.plots.angles`;
+histories with the rules of :mod:`spaceflight.plots.angles`; draw a multi-phase mission's
+phases and spawned bodies with :mod:`spaceflight.plots.mission`;
 ``tests/test_plots_layout.py`` runs :func:`spaceflight.plots.layout_check.layout_problems`
 on every figure of every shipped case (nothing clipped, no label over another).
 """

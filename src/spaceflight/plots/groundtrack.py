@@ -21,6 +21,8 @@ if TYPE_CHECKING:
     import pandas as pd
     from matplotlib.axes import Axes
 
+    from spaceflight.plots.mission import Body
+
 COASTLINE_RESOURCE = "ne_110m_coastline.geojson"
 NATURAL_EARTH_CREDIT = "Made with Natural Earth (naturalearthdata.com), 1:110m coastline."
 
@@ -179,6 +181,7 @@ def plot_groundtrack(
     title: str = "Ground track",
     events: Sequence[Mapping[str, Any]] = (),
     zoom: bool = False,
+    bodies: Sequence[Body] = (),
 ) -> Path:
     """Write the ground track of a trajectory on a world map.
 
@@ -194,7 +197,12 @@ def plot_groundtrack(
     events : sequence of mapping
         The summary's events (``{"name", "time_s"}``), marked on the track.
     zoom : bool
-        Frame the track (with a margin) instead of the whole world.
+        Frame the tracks (with a margin) instead of the whole world; the zoomed map keeps
+        distances true along the mid-latitude parallel (aspect :math:`1/\\cos\\phi_m`).
+    bodies : sequence of spaceflight.plots.mission.Body
+        Spawned bodies, drawn dashed with their last point marked and labelled
+        (``"stage-1 impact, 27.6 km"``). The main track is drawn by phase when its
+        ``phase`` column names more than one.
 
     Returns
     -------
@@ -206,8 +214,8 @@ def plot_groundtrack(
     ValueError
         If the longitude or latitude column is missing.
     """
+    from spaceflight.plots.mission import phase_pieces
     from spaceflight.plots.style import (
-        TRAJECTORY_COLOR,
         add_footnote,
         figure_style,
         new_figure,
@@ -225,14 +233,17 @@ def plot_groundtrack(
             margins={"left": 0.085, "right": 0.985, "bottom": 0.13, "top": 0.92},
         )
         draw_coastlines(axes)
-        for index, (lon, lat) in enumerate(split_antimeridian(longitude, latitude)):
-            axes.plot(
-                lon,
-                lat,
-                color=TRAJECTORY_COLOR,
+        for piece in phase_pieces(trajectory, "Ground track"):
+            _draw_track(
+                axes,
+                longitude[piece.rows],
+                latitude[piece.rows],
+                label=piece.label,
+                color=piece.color,
                 zorder=3,
-                label="Ground track" if index == 0 else None,
             )
+        for body in bodies:
+            _draw_body(axes, body)
         wrapped = wrap_longitude_deg(longitude)
         finite = np.flatnonzero(np.isfinite(wrapped) & np.isfinite(latitude))
         if finite.size:
@@ -243,28 +254,94 @@ def plot_groundtrack(
             axes.plot(
                 wrapped[last], latitude[last], "s", color="#c0392b", ms=6, zorder=4, label="End"
             )
+        framed = False
         if zoom and finite.size:
-            _frame_track(axes, wrapped[finite], latitude[finite])
-        else:
+            framed_lon, framed_lat = [wrapped[finite]], [latitude[finite]]
+            for body in bodies:
+                framed_lon.append(wrap_longitude_deg(body.trajectory["longitude_deg"]))
+                framed_lat.append(body.trajectory["latitude_deg"].to_numpy(dtype=float))
+            framed = _frame_track(axes, *_finite_pair(framed_lon, framed_lat))
+        if not framed:
             axes.set_xlim(-180.0, 180.0)
             axes.set_ylim(-90.0, 90.0)
             axes.set_xticks(np.arange(-180.0, 181.0, 60.0))
             axes.set_yticks(np.arange(-90.0, 91.0, 30.0))
-        axes.set_aspect("equal")
+            axes.set_aspect("equal")
         axes.apply_aspect()  # final axes box: the event labels are placed in pixels
-        _mark_events(axes, trajectory, events)
+        taken = _mark_events(axes, trajectory, events)
+        for body in bodies:
+            _mark_body_end(axes, body, taken)
         axes.set_xlabel("Longitude [deg]")
         axes.set_ylabel("Latitude [deg]")
         axes.set_title(title)
-        axes.legend(loc="lower left", framealpha=0.9)
+        # a zoomed map has the track anywhere: the legend goes where it hides least
+        axes.legend(loc="best" if framed else "lower left", framealpha=0.9)
         add_footnote(figure, NATURAL_EARTH_CREDIT)
         return save_figure(figure, path)
 
 
-def _mark_events(axes: Axes, trajectory: pd.DataFrame, events: Sequence[Mapping[str, Any]]) -> None:
-    """Put a small labelled marker on the track at each event time."""
-    if "time_s" not in trajectory.columns or not len(trajectory):
+def _draw_track(
+    axes: Axes, longitude: FloatArray, latitude: FloatArray, label: str | None, **style: Any
+) -> None:
+    """Draw a lon/lat polyline cut at the antimeridian, labelled once."""
+    for index, (lon, lat) in enumerate(split_antimeridian(longitude, latitude)):
+        axes.plot(lon, lat, label=label if index == 0 else None, **style)
+
+
+def _draw_body(axes: Axes, body: Body) -> None:
+    """Draw a spawned body's ground track dashed in its colour."""
+    from spaceflight.plots.mission import BODY_LINESTYLE
+
+    frame = body.trajectory
+    if not {"longitude_deg", "latitude_deg"} <= set(frame.columns):
         return
+    _draw_track(
+        axes,
+        frame["longitude_deg"].to_numpy(dtype=float),
+        frame["latitude_deg"].to_numpy(dtype=float),
+        label=body.label,
+        color=body.color,
+        linestyle=BODY_LINESTYLE,
+        linewidth=1.3,
+        zorder=3,
+    )
+
+
+def _mark_body_end(axes: Axes, body: Body, taken: list[Any]) -> None:
+    """Mark a spawned body's last point with an ``x`` and its end label."""
+    from spaceflight.plots.annotate import annotate_clear
+
+    frame = body.trajectory
+    if body.end_label is None or not {"longitude_deg", "latitude_deg"} <= set(frame.columns):
+        return
+    longitude = wrap_longitude_deg(frame["longitude_deg"].to_numpy(dtype=float))
+    latitude = frame["latitude_deg"].to_numpy(dtype=float)
+    finite = np.flatnonzero(np.isfinite(longitude) & np.isfinite(latitude))
+    if not finite.size:
+        return
+    end = (float(longitude[finite[-1]]), float(latitude[finite[-1]]))
+    axes.plot(*end, "X", color=body.color, ms=7, zorder=4)
+    annotate_clear(axes, body.end_label, end, taken, fontsize=7.5, color=body.color)
+
+
+def _finite_pair(
+    longitudes: Sequence[FloatArray], latitudes: Sequence[FloatArray]
+) -> tuple[FloatArray, FloatArray]:
+    """Join lon/lat arrays and keep the finite pairs."""
+    longitude = np.concatenate(longitudes)
+    latitude = np.concatenate(latitudes)
+    finite = np.isfinite(longitude) & np.isfinite(latitude)
+    return longitude[finite], latitude[finite]
+
+
+def _mark_events(
+    axes: Axes, trajectory: pd.DataFrame, events: Sequence[Mapping[str, Any]]
+) -> list[Any]:
+    """Put a small labelled marker on the track at each event time; returns the extents
+    of the labels placed, [px]."""
+    taken: list[Any] = []
+    if "time_s" not in trajectory.columns or not len(trajectory):
+        return taken
     from spaceflight.plots.annotate import annotate_clear, event_groups
 
     time_s = trajectory["time_s"].to_numpy(dtype=float)
@@ -272,7 +349,6 @@ def _mark_events(axes: Axes, trajectory: pd.DataFrame, events: Sequence[Mapping[
     latitude = trajectory["latitude_deg"].to_numpy(dtype=float)
     # events close in time share a point on the map: one marker, one label; labels of
     # different points are moved until they touch no other label
-    taken: list[Any] = []
     for event_time, name in event_groups(events, 0.01 * float(time_s[-1] - time_s[0])):
         if not time_s[0] <= event_time <= time_s[-1]:
             continue
@@ -280,16 +356,38 @@ def _mark_events(axes: Axes, trajectory: pd.DataFrame, events: Sequence[Mapping[
         lon = float(wrap_longitude_deg(longitude[index]))
         axes.plot(lon, latitude[index], "^", color="0.2", ms=5, zorder=4)
         annotate_clear(axes, name, (lon, latitude[index]), taken, fontsize=7, color="0.2")
+    return taken
 
 
-def _frame_track(axes: Axes, longitude: FloatArray, latitude: FloatArray) -> None:
-    """Set the axes limits to the track's box plus a margin (whole world if it wraps)."""
-    if np.any(np.abs(np.diff(longitude)) > 180.0):
-        axes.set_xlim(-180.0, 180.0)
+#: Smallest half-height of a zoomed map, [deg of latitude] (about 55 km).
+ZOOM_MIN_HALF_SPAN_DEG = 0.5
+#: Zoomed maps show the tracks' box enlarged by this factor.
+ZOOM_MARGIN = 1.3
+
+
+def _frame_track(axes: Axes, longitude: FloatArray, latitude: FloatArray) -> bool:
+    """Frame the tracks' box plus a margin, filling the axes box at true local scale.
+
+    One degree of longitude is drawn :math:`\\cos\\phi_m` times as long as one of
+    latitude (:math:`\\phi_m` the mid-latitude of the box), so that distances along the
+    mid-latitude parallel are true; the box is widened in longitude or latitude to the
+    axes' shape. Returns False, framing nothing, for tracks that cross the antimeridian
+    (they get the world map).
+    """
+    if np.any(np.abs(np.diff(longitude)) > 180.0) or np.ptp(longitude) > 180.0:
+        return False
+    middle_lon = 0.5 * (longitude.min() + longitude.max())
+    middle_lat = 0.5 * (latitude.min() + latitude.max())
+    shrink = max(float(np.cos(np.radians(middle_lat))), 0.05)
+    half_x = ZOOM_MARGIN * 0.5 * float(np.ptp(longitude)) * shrink  # in degrees of latitude
+    half_y = max(ZOOM_MARGIN * 0.5 * float(np.ptp(latitude)), ZOOM_MIN_HALF_SPAN_DEG)
+    box = axes.get_position()
+    box_ratio = box.width * axes.figure.get_figwidth() / (box.height * axes.figure.get_figheight())
+    if half_x < half_y * box_ratio:
+        half_x = half_y * box_ratio
     else:
-        span = max(float(np.ptp(longitude)), 5.0)
-        axes.set_xlim(
-            max(longitude.min() - 0.2 * span, -180.0), min(longitude.max() + 0.2 * span, 180.0)
-        )
-    span = max(float(np.ptp(latitude)), 5.0)
-    axes.set_ylim(max(latitude.min() - 0.3 * span, -90.0), min(latitude.max() + 0.3 * span, 90.0))
+        half_y = half_x / box_ratio
+    axes.set_xlim(middle_lon - half_x / shrink, middle_lon + half_x / shrink)
+    axes.set_ylim(middle_lat - half_y, middle_lat + half_y)
+    axes.set_aspect(1.0 / shrink)
+    return True

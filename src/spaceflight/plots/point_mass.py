@@ -4,6 +4,10 @@ The set follows the seed study's figures (altitude, Mach number, lift, drag, ang
 attack and bank angle against time, a 3-D view, a ground track and a satellite view) and
 adds the heat flux and dynamic pressure with their path-constraint limits. Quantities are
 converted to display units (km, kN, kW/m^2, kPa) here only; the trajectory stays SI.
+
+A multi-phase mission is drawn with each phase of the main body in its own colour and
+each spawned body (a jettisoned stage) dashed, both named in a legend
+(:mod:`spaceflight.plots.mission`); a single-phase run has neither.
 """
 
 from __future__ import annotations
@@ -18,6 +22,7 @@ import numpy as np
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
+    from spaceflight.plots.mission import Body, Piece
     from spaceflight.simulate.result import Result
 
 __all__ = ["PLOT_DIR", "TimeSeriesFigure", "TIME_SERIES", "plot_point_mass"]
@@ -95,10 +100,62 @@ def _constraint_limit(summary: Mapping[str, Any], name: str) -> float | None:
     return None
 
 
-def _time_axis(axes: Axes, time_s: np.ndarray) -> None:
+def _time_axis(axes: Axes, extent_s: np.ndarray) -> None:
+    """Label the time axis and set its limits to ``[first, last]`` time, [s]."""
     axes.set_xlabel("Time [s]")
-    if time_s.size and np.all(np.isfinite(time_s[[0, -1]])) and time_s[-1] > time_s[0]:
-        axes.set_xlim(time_s[0], time_s[-1])
+    if np.all(np.isfinite(extent_s)) and extent_s[1] > extent_s[0]:
+        axes.set_xlim(extent_s[0], extent_s[1])
+
+
+def _draw_mission(
+    axes: Axes,
+    column: str,
+    scale: float,
+    pieces: Sequence[Piece],
+    bodies: Sequence[Body],
+    trajectory: Any,
+    single_label: str | None = None,
+    single_color: str | None = None,
+) -> list[Any]:
+    """Draw ``scale * column`` against time: the main body by phase, then each spawned
+    body dashed; returns the lines drawn. A single piece is labelled ``single_label``
+    and coloured ``single_color`` (when given)."""
+    from spaceflight.plots.mission import BODY_LINESTYLE
+
+    time_s = trajectory["time_s"].to_numpy(dtype=float)
+    shown = scale * trajectory[column].to_numpy(dtype=float)
+    lines: list[Any] = []
+    for piece in pieces:
+        single = len(pieces) == 1
+        lines.extend(
+            axes.plot(
+                time_s[piece.rows],
+                shown[piece.rows],
+                color=(single_color or piece.color) if single else piece.color,
+                label=single_label if single else piece.label,
+            )
+        )
+    for body in bodies:
+        if column in body.trajectory.columns:
+            lines.extend(
+                axes.plot(
+                    body.trajectory["time_s"].to_numpy(dtype=float),
+                    scale * body.trajectory[column].to_numpy(dtype=float),
+                    color=body.color,
+                    linestyle=BODY_LINESTYLE,
+                    linewidth=1.3,
+                    label=body.label,
+                )
+            )
+    return lines
+
+
+def _piece_color(pieces: Sequence[Piece], row: int) -> str:
+    """Colour of the piece holding trajectory row ``row``."""
+    for piece in pieces:
+        if piece.rows.size and piece.rows[0] <= row <= piece.rows[-1]:
+            return piece.color
+    return pieces[0].color
 
 
 def _plot_time_series(
@@ -109,15 +166,16 @@ def _plot_time_series(
     events: Sequence[Mapping[str, Any]],
     failure: str | None,
     plot_dir: Path,
+    bodies: Sequence[Body] = (),
 ) -> list[Path]:
     """Write one PNG per spec, reusing one figure (the axes, ticks and event marks are
     built once; only the quantity's artists change), which is ~30 % faster than a new
     figure per quantity."""
     from spaceflight.plots.annotate import add_events, annotate_peak
+    from spaceflight.plots.mission import phase_pieces, time_extent
     from spaceflight.plots.style import (
         LIMIT_COLOR,
         TITLE_ROOM_PT,
-        TRAJECTORY_COLOR,
         add_footnote,
         new_figure,
         reserve_top,
@@ -125,8 +183,10 @@ def _plot_time_series(
     )
 
     time_s = trajectory["time_s"].to_numpy(dtype=float)
+    pieces = phase_pieces(trajectory)
     figure, axes = new_figure()
-    _time_axis(axes, time_s)  # first: the event labels are placed on the time axis
+    # first: the event labels are placed on the time axis
+    _time_axis(axes, time_extent(trajectory, bodies))
     labels_pt = add_events(axes, events)
     reserve_top(figure, TITLE_ROOM_PT + labels_pt)
     if failure:
@@ -135,8 +195,8 @@ def _plot_time_series(
     for spec in specs:
         shown = spec.scale * trajectory[spec.column].to_numpy(dtype=float)
         limit = _constraint_limit(summary, spec.constraint) if spec.constraint else None
-        artists: list[Any] = list(
-            axes.plot(time_s, shown, color=TRAJECTORY_COLOR, label=spec.title)
+        artists: list[Any] = _draw_mission(
+            axes, spec.column, spec.scale, pieces, bodies, trajectory, spec.title
         )
         if limit is not None:
             artists.append(
@@ -151,7 +211,9 @@ def _plot_time_series(
             if np.any(np.isfinite(shown)):
                 peak = int(np.nanargmax(shown))
                 artists.extend(
-                    axes.plot(time_s[peak], shown[peak], "o", color=TRAJECTORY_COLOR, ms=5)
+                    axes.plot(
+                        time_s[peak], shown[peak], "o", color=_piece_color(pieces, peak), ms=5
+                    )
                 )
                 artists.append(
                     annotate_peak(
@@ -161,6 +223,7 @@ def _plot_time_series(
                         f"max {shown[peak]:.4g} {spec.unit} at {time_s[peak]:.0f} s",
                     )
                 )
+        if limit is not None or len(pieces) > 1 or bodies:
             artists.append(axes.legend(loc="best", framealpha=0.9))
         axes.set_ylabel(spec.label)
         axes.set_title(
@@ -181,8 +244,10 @@ def _plot_angles(
     events: Sequence[Mapping[str, Any]],
     failure: str | None,
     path: Path,
+    bodies: Sequence[Body] = (),
 ) -> Path:
     from spaceflight.plots.annotate import add_events
+    from spaceflight.plots.mission import phase_pieces, time_extent
     from spaceflight.plots.style import (
         SECOND_COLOR,
         TITLE_ROOM_PT,
@@ -193,7 +258,7 @@ def _plot_angles(
         save_figure,
     )
 
-    time_s = trajectory["time_s"].to_numpy(dtype=float)
+    pieces = phase_pieces(trajectory)
     figure, (top, bottom) = new_figure(
         2,
         1,
@@ -201,13 +266,16 @@ def _plot_angles(
         sharex=True,
         margins={"left": 0.115, "right": 0.975, "bottom": 0.1, "top": 0.93, "hspace": 0.1},
     )
-    top.plot(
-        time_s, trajectory["angle_of_attack_deg"].to_numpy(dtype=float), color=TRAJECTORY_COLOR
+    _draw_mission(
+        top, "angle_of_attack_deg", 1.0, pieces, bodies, trajectory, None, TRAJECTORY_COLOR
     )
     top.set_ylabel("Angle of attack [deg]")
-    bottom.plot(time_s, trajectory["bank_angle_deg"].to_numpy(dtype=float), color=SECOND_COLOR)
+    _draw_mission(bottom, "bank_angle_deg", 1.0, pieces, bodies, trajectory, None, SECOND_COLOR)
     bottom.set_ylabel("Bank angle [deg]")
-    _time_axis(bottom, time_s)  # first: the event labels are placed on the time axis
+    if len(pieces) > 1 or bodies:
+        top.legend(loc="best", framealpha=0.9)
+    # first: the event labels are placed on the time axis
+    _time_axis(bottom, time_extent(trajectory, bodies))
     labels_pt = add_events(top, events)
     add_events(bottom, events, label=False)
     reserve_top(figure, TITLE_ROOM_PT + labels_pt)
@@ -240,7 +308,12 @@ def plot_point_mass(result: Result, out_dir: Path) -> list[Path]:
         missing is skipped. Events in ``summary["events"]`` are drawn as labelled dotted
         lines; the limits of the ``"heat_flux"`` and ``"dynamic_pressure"`` constraints
         in ``summary["constraints"]`` (SI: W/m^2, Pa) as dashed lines. A failed run is
-        plotted up to its failure, with the message as a footnote.
+        plotted up to its failure, with the message as a footnote. A trajectory whose
+        ``phase`` column names several phases is drawn one colour per phase, named in a
+        legend; the spawned bodies of ``result.extras["bodies"]`` are drawn dashed on
+        every figure whose columns they have, named in the legend, their end points
+        labelled on the ground track (``"stage-1 impact, 27.6 km"``), which is then
+        zoomed onto the mission.
     out_dir : pathlib.Path
         Run output directory; figures go to ``out_dir / "plots"`` (created).
 
@@ -253,6 +326,7 @@ def plot_point_mass(result: Result, out_dir: Path) -> list[Path]:
         exist). Empty when the trajectory has no rows or no ``time_s``.
     """
     from spaceflight.plots.groundtrack import plot_groundtrack
+    from spaceflight.plots.mission import mission_bodies, phase_pieces
     from spaceflight.plots.parallel import render_two
     from spaceflight.plots.style import figure_style
     from spaceflight.plots.view3d import plot_satellite_view, plot_view3d
@@ -266,6 +340,7 @@ def plot_point_mass(result: Result, out_dir: Path) -> list[Path]:
     case_name = result.case_name
     failure = result.failure
     columns = set(trajectory.columns)
+    bodies = mission_bodies(result)
     prefix = f"{case_name}: " if case_name else ""
 
     def time_series() -> list[Path]:
@@ -275,7 +350,7 @@ def plot_point_mass(result: Result, out_dir: Path) -> list[Path]:
             if specs:
                 written.extend(
                     _plot_time_series(
-                        specs, trajectory, summary, case_name, events, failure, plot_dir
+                        specs, trajectory, summary, case_name, events, failure, plot_dir, bodies
                     )
                 )
         return written
@@ -285,7 +360,14 @@ def plot_point_mass(result: Result, out_dir: Path) -> list[Path]:
         with figure_style():
             if {"angle_of_attack_deg", "bank_angle_deg"} <= columns:
                 written.append(
-                    _plot_angles(trajectory, case_name, events, failure, plot_dir / "aoa_bank.png")
+                    _plot_angles(
+                        trajectory,
+                        case_name,
+                        events,
+                        failure,
+                        plot_dir / "aoa_bank.png",
+                        bodies,
+                    )
                 )
             if {"latitude_deg", "longitude_deg"} <= columns:
                 written.append(
@@ -294,15 +376,25 @@ def plot_point_mass(result: Result, out_dir: Path) -> list[Path]:
                         plot_dir / "groundtrack.png",
                         title=f"{prefix}ground track",
                         events=events,
+                        bodies=bodies,
+                        zoom=bool(bodies) or len(phase_pieces(trajectory)) > 1,
                     )
                 )
             if {"latitude_deg", "longitude_deg", "altitude_m"} <= columns:
                 written.append(
-                    plot_view3d(trajectory, plot_dir / "view3d.png", title=f"{prefix}3-D view")
+                    plot_view3d(
+                        trajectory,
+                        plot_dir / "view3d.png",
+                        title=f"{prefix}3-D view",
+                        bodies=bodies,
+                    )
                 )
                 written.append(
                     plot_satellite_view(
-                        trajectory, plot_dir / "satellite.png", title=f"{prefix}satellite view"
+                        trajectory,
+                        plot_dir / "satellite.png",
+                        title=f"{prefix}satellite view",
+                        bodies=bodies,
                     )
                 )
         return written

@@ -16,7 +16,7 @@ R1 = 6 371 008.8 m).
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -28,6 +28,8 @@ from spaceflight.plots.groundtrack import NATURAL_EARTH_CREDIT, load_coastlines
 
 if TYPE_CHECKING:
     import pandas as pd
+
+    from spaceflight.plots.mission import Body
 
 #: Radius of the display sphere, [m]: IUGG mean Earth radius R1 (Moritz 2000).
 DISPLAY_EARTH_RADIUS_M = 6_371_008.8
@@ -197,6 +199,29 @@ def _trajectory_points(trajectory: pd.DataFrame, exaggeration: float) -> FloatAr
     )
 
 
+def _tracks(
+    trajectory: pd.DataFrame, bodies: Sequence[Body], exaggeration: float
+) -> list[tuple[str | None, FloatArray, dict[str, object]]]:
+    """Display positions of the main trajectory by phase and of each spawned body, with
+    their legend labels and line styles: ``[(label, points, style), ...]``."""
+    from spaceflight.plots.mission import BODY_LINESTYLE, phase_pieces
+
+    track = _trajectory_points(trajectory, exaggeration)
+    tracks: list[tuple[str | None, FloatArray, dict[str, object]]] = [
+        (piece.label, track[piece.rows], {"color": piece.color, "linewidth": 1.8})
+        for piece in phase_pieces(trajectory, "Trajectory")
+    ]
+    for body in bodies:
+        if {"latitude_deg", "longitude_deg", "altitude_m"} <= set(body.trajectory.columns):
+            style: dict[str, object] = {
+                "color": body.color,
+                "linewidth": 1.3,
+                "linestyle": BODY_LINESTYLE,
+            }
+            tracks.append((body.label, _trajectory_points(body.trajectory, exaggeration), style))
+    return tracks
+
+
 def _check_exaggeration(altitude_exaggeration: float) -> None:
     if not np.isfinite(altitude_exaggeration) or altitude_exaggeration <= 0.0:
         raise ValueError(
@@ -209,6 +234,7 @@ def plot_view3d(
     path: Path,
     title: str = "3-D view",
     altitude_exaggeration: float = 10.0,
+    bodies: Sequence[Body] = (),
 ) -> Path:
     """Write a 3-D view of the trajectory around a wire-frame Earth with coastlines.
 
@@ -223,6 +249,9 @@ def plot_view3d(
     altitude_exaggeration : float
         Factor applied to the altitude so that a few hundred kilometres show against the
         Earth's radius (> 0; 1 draws to scale).
+    bodies : sequence of spaceflight.plots.mission.Body
+        Spawned bodies, drawn dashed in their colours. The trajectory is drawn by phase
+        when its ``phase`` column names more than one.
 
     Returns
     -------
@@ -235,7 +264,6 @@ def plot_view3d(
         If a needed column is missing or ``altitude_exaggeration`` is not > 0.
     """
     from spaceflight.plots.style import (
-        TRAJECTORY_COLOR,
         add_footnote,
         figure_style,
         new_figure,
@@ -287,14 +315,9 @@ def plot_view3d(
                 linewidth=0.9,
                 label="Ground track" if index == 0 else None,
             )
-        runs = visible_runs(track, visible(track, toward))
-        for index, run in enumerate(runs):
-            axes.plot(
-                *(scale * run.T),
-                color=TRAJECTORY_COLOR,
-                linewidth=1.8,
-                label="Trajectory" if index == 0 else None,
-            )
+        for label, rows, style in _tracks(trajectory, bodies, altitude_exaggeration):
+            for index, run in enumerate(visible_runs(rows, visible(rows, toward))):
+                axes.plot(*(scale * run.T), label=label if index == 0 else None, **style)
         finite = track[np.all(np.isfinite(track), axis=1)]
         if finite.size:
             axes.scatter(
@@ -335,6 +358,7 @@ def plot_satellite_view(
     path: Path,
     title: str = "Satellite view",
     altitude_exaggeration: float = 1.0,
+    bodies: Sequence[Body] = (),
 ) -> Path:
     """Write an orthographic "satellite view" of the globe centred under the trajectory.
 
@@ -349,6 +373,9 @@ def plot_satellite_view(
         and any altitude exaggeration.
     altitude_exaggeration : float
         Factor on the altitude (> 0; default 1: to scale).
+    bodies : sequence of spaceflight.plots.mission.Body
+        Spawned bodies, drawn dashed in their colours with their last point marked. The
+        trajectory is drawn by phase when its ``phase`` column names more than one.
 
     Returns
     -------
@@ -370,7 +397,6 @@ def plot_satellite_view(
     from matplotlib.patches import Circle
 
     from spaceflight.plots.style import (
-        TRAJECTORY_COLOR,
         add_footnote,
         figure_style,
         new_figure,
@@ -411,17 +437,17 @@ def plot_satellite_view(
                 scale * run @ screen for run in visible_runs(points, visible(points, toward))
             )
         axes.add_collection(LineCollection(coast, colors="0.4", linewidths=0.6, zorder=2))
-        runs = visible_runs(track, visible(track, toward))
-        for index, run in enumerate(runs):
-            xy = scale * run @ screen
-            axes.plot(
-                xy[:, 0],
-                xy[:, 1],
-                color=TRAJECTORY_COLOR,
-                linewidth=1.8,
-                zorder=3,
-                label="Trajectory" if index == 0 else None,
-            )
+        for label, rows, style in _tracks(trajectory, bodies, altitude_exaggeration):
+            for index, run in enumerate(visible_runs(rows, visible(rows, toward))):
+                xy = scale * run @ screen
+                axes.plot(
+                    xy[:, 0], xy[:, 1], zorder=3, label=label if index == 0 else None, **style
+                )
+        for body in bodies:
+            end = _trajectory_points(body.trajectory, altitude_exaggeration)
+            end = end[np.all(np.isfinite(end), axis=1)][-1:]
+            if end.size and visible(end, toward)[0]:
+                axes.plot(*(scale * end[0] @ screen), "X", color=body.color, ms=6, zorder=4)
         finite = track[np.all(np.isfinite(track), axis=1)]
         if finite.size:
             start, end = scale * finite[0] @ screen, scale * finite[-1] @ screen
