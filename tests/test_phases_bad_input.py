@@ -42,6 +42,15 @@ name = "down"
 GOOD_AERO = "mach,CD\n0,0.3\n2,0.4\n"
 
 
+def _cli_run(case: Path, out: Path) -> subprocess.CompletedProcess[str]:
+    command = [sys.executable, "-m", "spaceflight.cli.main", "run", str(case), "--no-plots"]
+    done = subprocess.run(
+        [*command, "--out", str(out)], capture_output=True, text=True, timeout=300
+    )
+    assert "Traceback" not in done.stderr, done.stderr
+    return done
+
+
 def _run(
     tmp_path: Path,
     aero: str = GOOD_AERO,
@@ -53,22 +62,7 @@ def _run(
         (tmp_path / "aero.csv").write_text(aero, encoding="utf-8")
     case = tmp_path / "case.toml"
     case.write_text(CASE.format(aero=aero_name, target=target, jump=jump), encoding="utf-8")
-    done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "spaceflight.cli.main",
-            "run",
-            str(case),
-            "--no-plots",
-            "--out",
-            str(tmp_path / "out"),
-        ],
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert "Traceback" not in done.stderr, done.stderr
+    done = _cli_run(case, tmp_path / "out")
     return done, case
 
 
@@ -107,22 +101,7 @@ def test_jump_leaving_no_mass_at_run_time_is_a_named_failure(tmp_path: Path) -> 
     )
     case = tmp_path / "case.toml"
     case.write_text(text, encoding="utf-8")
-    done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "spaceflight.cli.main",
-            "run",
-            str(case),
-            "--no-plots",
-            "--out",
-            str(tmp_path / "out"),
-        ],
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert "Traceback" not in done.stderr
+    done = _cli_run(case, tmp_path / "out")
     assert done.returncode == 1, done.stdout + done.stderr
     assert "phases[1].events[0].jump.drop_mass" in done.stdout + done.stderr
     assert (tmp_path / "out" / "trajectory.csv").is_file()

@@ -15,8 +15,8 @@ from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from spaceflight.guidance.laws import ConstantCommand
 from spaceflight.mission.quantity import Area, CaseModel, Force, Length, Mass, Time
-from spaceflight.vehicle.coefficients import aero_from_csv
-from spaceflight.vehicle.thrust_curve import thrust_curve_from_csv
+from spaceflight.vehicle.coefficients import AeroCoefficients, aero_from_csv
+from spaceflight.vehicle.thrust_curve import ThrustCurve, thrust_curve_from_csv
 
 DataFile = Annotated[str, Field(min_length=1)]
 
@@ -65,10 +65,20 @@ class AeroTableSpec(CaseModel):
 
     _file = field_validator("file")(resolve_data_file)
 
+    def model(self, interpolation: str = "linear", out_of_range: str = "clamp") -> AeroCoefficients:
+        """The coefficients this section names, read from its file."""
+        return aero_from_csv(
+            self.file,
+            coefficients=self.coefficients,
+            axes=self.axes,
+            interpolation=interpolation,
+            out_of_range=out_of_range,
+        )
+
     @model_validator(mode="after")
     def _readable(self) -> AeroTableSpec:
         # read once here so that a bad file is a case error at this key, not a run failure
-        aero_from_csv(self.file, coefficients=self.coefficients, axes=self.axes)
+        self.model()
         return self
 
 
@@ -132,15 +142,27 @@ class PropulsionSpec(CaseModel):
         elif self.thrust_vacuum is not None or self.thrust_sea_level is not None:
             raise ValueError("give either a thrust table or constant thrust, not both")
         else:  # read once here: a bad file is a case error at this key
-            thrust_curve_from_csv(
+            self.engine()
+        return self
+
+    def engine(self) -> ThrustCurve:
+        """The rocket engine this section declares (constants or its thrust table)."""
+        isp = self.specific_impulse_vacuum
+        if self.table is not None:
+            return thrust_curve_from_csv(
                 self.table,
                 variable=self.table_variable,
                 thrust_column=self.thrust_column,
-                isp_column=None if self.specific_impulse_vacuum else "specific_impulse_vacuum",
-                vacuum_specific_impulse=self.specific_impulse_vacuum,
+                isp_column=None if isp else "specific_impulse_vacuum",
+                vacuum_specific_impulse=isp,
                 nozzle_exit_area=self.nozzle_exit_area,
+                **({} if self.table_variable == "time" else {"burn_time": self.burn_time}),
             )
-        return self
+        if self.thrust_sea_level is not None:
+            return ThrustCurve.from_sea_level(
+                self.thrust_sea_level, isp, self.nozzle_exit_area, burn_time=self.burn_time
+            )
+        return ThrustCurve(self.thrust_vacuum, isp, self.nozzle_exit_area, burn_time=self.burn_time)
 
 
 class VehicleSpec(CaseModel):

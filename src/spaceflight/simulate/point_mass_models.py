@@ -16,9 +16,9 @@ from spaceflight.environment import shapes
 from spaceflight.mission.point_mass import EnvironmentSpec, PointMassCase
 from spaceflight.mission.vehicle_spec import HeatingSpec, PropulsionSpec, VehicleSpec
 from spaceflight.vehicle import heating
-from spaceflight.vehicle.coefficients import AeroCoefficients, aero_from_csv
+from spaceflight.vehicle.coefficients import AeroCoefficients
 from spaceflight.vehicle.hermes import hermes_aero_table
-from spaceflight.vehicle.thrust_curve import ThrustCurve, thrust_curve_from_csv
+from spaceflight.vehicle.thrust_curve import ThrustCurve
 
 
 def environment(env: EnvironmentSpec) -> tuple[shapes.Spheroid, gravity_models.GravityField]:
@@ -86,36 +86,12 @@ def aerodynamics(v: VehicleSpec) -> AeroCoefficients:
         assert v.aero_coefficients is not None  # checked by the schema
         return AeroCoefficients.constant(**v.aero_coefficients.values())
     assert v.aero_table is not None  # checked by the schema
-    spec = v.aero_table
-    return aero_from_csv(
-        spec.file,
-        coefficients=spec.coefficients,
-        axes=spec.axes,
-        interpolation=v.aero_interpolation,
-        out_of_range=v.aero_out_of_range,
-    )
+    return v.aero_table.model(v.aero_interpolation, v.aero_out_of_range)
 
 
 def propulsion(spec: PropulsionSpec | None) -> ThrustCurve | None:
     """The rocket engine of a ``[vehicle.propulsion]`` section (None without one)."""
-    if spec is None:
-        return None
-    if spec.table is not None:
-        return thrust_curve_from_csv(
-            spec.table,
-            variable=spec.table_variable,
-            thrust_column=spec.thrust_column,
-            isp_column=None if spec.specific_impulse_vacuum else "specific_impulse_vacuum",
-            vacuum_specific_impulse=spec.specific_impulse_vacuum,
-            nozzle_exit_area=spec.nozzle_exit_area,
-            **({} if spec.table_variable == "time" else {"burn_time": spec.burn_time}),
-        )
-    isp = spec.specific_impulse_vacuum
-    if spec.thrust_sea_level is not None:
-        return ThrustCurve.from_sea_level(
-            spec.thrust_sea_level, isp, spec.nozzle_exit_area, burn_time=spec.burn_time
-        )
-    return ThrustCurve(spec.thrust_vacuum, isp, spec.nozzle_exit_area, burn_time=spec.burn_time)
+    return None if spec is None else spec.engine()
 
 
 def build_model(case: PointMassCase, vehicle: VehicleSpec | None = None) -> PointMassModel:
