@@ -16,7 +16,7 @@ from spaceflight.mission.initial_state import initial_state
 from spaceflight.mission.point_mass import PointMassCase
 from spaceflight.simulate.batch import BatchResult, integrate_batch
 from spaceflight.simulate.engine import compile_system
-from spaceflight.simulate.point_mass import _CONSTRAINTS, settings_of
+from spaceflight.simulate.mission import CONSTRAINT_COLUMNS, settings_of
 from spaceflight.simulate.point_mass_build import build_system
 
 
@@ -113,7 +113,9 @@ def monte_carlo(
     params[:, names.index("drag_scale")] *= 1.0 + ddrag
     settings = settings_of(case)
     compiled = compile_system(fns, settings)
-    refine = tuple(c for n, c in _CONSTRAINTS.items() if getattr(case.constraints, n) is not None)
+    refine = tuple(
+        c for n, c in CONSTRAINT_COLUMNS.items() if getattr(case.constraints, n) is not None
+    )
     batch = integrate_batch(
         fns, states, params, case.events.max_time, settings, compiled, progress, refine
     )

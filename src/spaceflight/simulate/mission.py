@@ -26,6 +26,13 @@ from spaceflight.simulate.result import Event
 #: a mission longer than this many phase changes is reported as a loop
 MAX_PHASE_CHANGES = 100
 
+#: monitored path constraint (``[constraints]`` key) -> trajectory column
+CONSTRAINT_COLUMNS = {
+    "heat_flux": "heat_flux_W_m2",
+    "dynamic_pressure": "dynamic_pressure_Pa",
+    "load_factor": "load_factor_g",
+}
+
 
 def settings_of(case: PointMassCase) -> IntegratorSettings:
     """Integrator settings declared by the case's ``[simulation]`` section."""
@@ -156,7 +163,13 @@ def fly_phase(
         t_max = min(t_max, t0 + phase.max_duration)
     fns = system.functions
     compiled = compile_system(fns, settings)
-    run = integrate(fns, x0, p, t_max, settings, t0=t0, progress=progress, compiled=compiled)
+    limits = case.constraints_of(phase)
+    refine = tuple(
+        column for key, column in CONSTRAINT_COLUMNS.items() if getattr(limits, key) is not None
+    )
+    run = integrate(
+        fns, x0, p, t_max, settings, t0=t0, progress=progress, compiled=compiled, refine=refine
+    )
     times, outputs = sample(fns, run, case.simulation.output_step, compiled)
     trajectory = pd.DataFrame(outputs, columns=list(fns.output_names))
     trajectory["time_s"] = times

@@ -13,19 +13,11 @@ from spaceflight.environment.shapes import Spheroid
 from spaceflight.mission.initial_state import initial_state
 from spaceflight.mission.point_mass import PointMassCase
 from spaceflight.simulate.engine import Integration, peak
-from spaceflight.simulate.mission import Flight, Spawn, fly, settings_of
+from spaceflight.simulate.mission import CONSTRAINT_COLUMNS, Flight, Spawn, fly, settings_of
 from spaceflight.simulate.point_mass_build import PointMassSystem, build_system
 from spaceflight.simulate.result import ConstraintReport, Result, make_summary
 
 __all__ = ["constraint_reports", "run_point_mass_case", "settings_of"]
-
-#: constraint name -> trajectory column
-_CONSTRAINTS = {
-    "heat_flux": "heat_flux_W_m2",
-    "dynamic_pressure": "dynamic_pressure_Pa",
-    "load_factor": "load_factor_g",
-}
-
 
 def constraint_reports(flight: Flight) -> list[ConstraintReport]:
     """Peak value and time of each monitored path constraint over a flight.
@@ -39,7 +31,7 @@ def constraint_reports(flight: Flight) -> list[ConstraintReport]:
     for flown in flight.phases:
         limits = flown.system.case.constraints_of(flown.system.phase)
         trajectory = flown.trajectory
-        for name, column in _CONSTRAINTS.items():
+        for name, column in CONSTRAINT_COLUMNS.items():
             limit = getattr(limits, name)
             if limit is None or trajectory.empty:
                 continue
