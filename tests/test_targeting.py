@@ -66,3 +66,11 @@ def test_targeting_rejects_unknown_free_parameter() -> None:
 def test_targeting_refuses_a_multi_phase_case() -> None:
     with pytest.raises(ValueError, match="phases"):
         target_case(load_case("two-stage-sounding-rocket"))
+
+
+def test_targeting_and_monte_carlo_name_the_kind_they_apply_to() -> None:
+    from spaceflight.analysis.dispersion import monte_carlo
+
+    for function in (target_case, monte_carlo):
+        with pytest.raises(TypeError, match="point-mass cases, not 'attitude'"):
+            function(load_case("isee3-nominal-spin"))

@@ -81,6 +81,12 @@ def monte_carlo(
     """
     if runs < 1:
         raise ValueError(f"runs must be >= 1, got {runs}")
+    if not isinstance(case, PointMassCase):
+        kind = getattr(case, "kind", type(case).__name__)
+        raise TypeError(
+            f"monte_carlo applies to point-mass cases, not {kind!r} (spaceflight.monte_carlo"
+            " checks the kind and raises spaceflight.CaseError)"
+        )
     if case.phases:
         raise ValueError(
             f"case {case.name!r} has {len(case.phases)} phases: monte_carlo runs single-phase "

@@ -174,17 +174,23 @@ def target_case(
     Programming*, 2nd ed., SIAM 2010, sec. 4.2 (shooting); Waechter & Biegler, Math.
     Program. 106 (2006) 25-57 (IPOPT).
     """
+    if not isinstance(case, PointMassCase):
+        kind = getattr(case, "kind", type(case).__name__)
+        raise TypeError(
+            f"targeting applies to point-mass cases, not {kind!r} (spaceflight.target"
+            " checks the kind and raises spaceflight.CaseError)"
+        )
+    if case.phases:
+        raise ValueError(
+            f"case {case.name!r} has {len(case.phases)} phases: targeting adjusts single-phase "
+            "cases only (multi-phase problems are the optimal-control layer's)"
+        )
     spec = case.targeting
     free = (
         list(spec.free)
         if spec is not None
         else ["guidance.bank.start_value", "guidance.bank.end_value"]
     )
-    if case.phases:
-        raise ValueError(
-            f"case {case.name!r} has {len(case.phases)} phases: targeting adjusts single-phase "
-            "cases only (multi-phase problems are the optimal-control layer's)"
-        )
     if case.events.target_altitude is None or case.events.target_mach is None:
         raise ValueError("targeting needs events.target_altitude and events.target_mach")
     base = _with_parameters(case, {})
