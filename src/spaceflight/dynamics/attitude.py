@@ -42,8 +42,7 @@ import casadi as ca
 from spaceflight.dynamics.base import ControlledDynamics, Named
 from spaceflight.dynamics.layout import Layout, Variable
 from spaceflight.dynamics.torques import ENVIRONMENT_PARAMETERS, environment_torques, vector
-from spaceflight.frames.dcm import _elementary
-from spaceflight.frames.euler import _parity, euler_angle_rates, parse_sequence
+from spaceflight.frames.euler import dcm_to_euler_expression, euler_angle_rates
 from spaceflight.frames.quaternion import q_dot as quaternion_kinematics
 from spaceflight.frames.quaternion import q_to_dcm
 
@@ -235,28 +234,9 @@ def quaternion_rate(q_BR: Any, omega_BR_B: Any, gain: Any) -> Any:
 def euler_angles(
     dcm: Any, sequence: str, tolerance: float = SINGULARITY_TOLERANCE
 ) -> tuple[Any, Any]:
-    """Euler angles of a DCM as CasADi expressions, with the singular convention.
-
-    The formulas and the convention of :func:`spaceflight.frames.euler.dcm_to_euler`
-    (its numeric twin, pinned equal by a test) with :math:`(i, j, k)` the axes and
-    :math:`\\epsilon = +1` for a cyclic sequence:
-
-    asymmetric
-        :math:`\\theta_2 = \\mathrm{atan2}(\\epsilon A_{ki}, \\mu)`,
-        :math:`\\mu = |\\cos\\theta_2| = \\sqrt{A_{kj}^2 + A_{kk}^2}`,
-        :math:`\\theta_1 = \\mathrm{atan2}(-\\epsilon A_{kj}, A_{kk})`,
-        :math:`\\theta_3 = \\mathrm{atan2}(-\\epsilon A_{ji}, A_{ii})`
-    symmetric
-        :math:`\\theta_2 = \\mathrm{atan2}(\\mu, A_{ii})`,
-        :math:`\\mu = \\sin\\theta_2 = \\sqrt{A_{ij}^2 + A_{ik}^2}`,
-        :math:`\\theta_1 = \\mathrm{atan2}(A_{ij}, -\\epsilon A_{ik})`,
-        :math:`\\theta_3 = \\mathrm{atan2}(A_{ji}, \\epsilon A_{ki})`
-
-    (``dcm_to_euler`` takes :math:`\\theta_2` by arcsin or arccos; the atan2 form keeps
-    full precision next to the singularity, where the arccos of :math:`A_{ii} \\approx 1`
-    is quantised to steps of 1.5e-8 rad). Where the margin :math:`\\mu` is below
-    ``tolerance`` the angles are :math:`\\theta_1 = 0` and the whole rotation about the
-    (then parallel) first and third axes in :math:`\\theta_3`.
+    """Euler angles of a DCM as CasADi expressions, with the singular convention, and
+    the margin from the singularity: :func:`spaceflight.frames.euler.
+    dcm_to_euler_expression` (the one implementation, shared with ``dcm_to_euler``).
 
     Parameters
     ----------
@@ -273,34 +253,8 @@ def euler_angles(
         ``[theta1, theta2, theta3]`` [rad].
     margin : casadi scalar
         Distance from the singularity [-].
-
-    References
-    ----------
-    Schaub & Junkins, *Analytical Mechanics of Space Systems*, App. B; Diebel (2006),
-    Sec. 5.
     """
-    axes = parse_sequence(sequence)
-    i, j = axes[0] - 1, axes[1] - 1
-    eps = _parity(axes)
-    k = 3 - i - j
-    if axes[0] == axes[2]:
-        margin = ca.sqrt(dcm[i, j] ** 2 + dcm[i, k] ** 2)
-        theta2 = ca.atan2(margin, dcm[i, i])
-        theta1 = ca.atan2(dcm[i, j], -eps * dcm[i, k])
-        theta3 = ca.atan2(dcm[j, i], eps * dcm[k, i])
-    else:
-        margin = ca.sqrt(dcm[k, j] ** 2 + dcm[k, k] ** 2)
-        theta2 = ca.atan2(eps * dcm[k, i], margin)
-        theta1 = ca.atan2(-eps * dcm[k, j], dcm[k, k])
-        theta3 = ca.atan2(-eps * dcm[j, i], dcm[i, i])
-    # theta1 = 0: A = R_k3(theta3) R_j(theta2)  ->  R_k3(theta3) = A R_j(theta2)^T
-    third = axes[2] - 1
-    m = ca.mtimes(dcm, _elementary(theta2, axes[1]).T)
-    b, c = (third + 1) % 3, (third + 2) % 3
-    singular = margin < tolerance
-    theta1 = ca.if_else(singular, 0.0, theta1)
-    theta3 = ca.if_else(singular, ca.atan2(m[b, c], m[b, b]), theta3)
-    return ca.vertcat(theta1, theta2, theta3), margin
+    return dcm_to_euler_expression(dcm, sequence, tolerance)
 
 
 def attitude_signals(t: Any, x: Named, omega_BI_B: Any, rlp_rate: Any) -> Named:

@@ -328,6 +328,72 @@ def euler_angle_rates(
     )
 
 
+def _dcm_to_euler_expr(a: Any, axes: tuple[int, int, int], tolerance: float) -> tuple[Any, Any]:
+    """Euler angles and the singularity margin of a DCM, as CasADi expressions.
+
+    The one formula of :func:`dcm_to_euler` and :func:`dcm_to_euler_expression`; see the
+    former's Notes. ``margin`` is :math:`|\\cos\\theta_2|` (asymmetric) or
+    :math:`\\sin\\theta_2` (symmetric), computed from the matrix entries so that it keeps
+    full precision next to the singularity. Where it is below ``tolerance``,
+    :math:`\\theta_1 = 0` and the whole rotation about the (then parallel) first and
+    third axes is in :math:`\\theta_3`.
+    """
+    i, j = axes[0] - 1, axes[1] - 1
+    k = 3 - i - j
+    eps = _parity(axes)
+    if _is_symmetric(axes):
+        margin = ca.sqrt(a[i, j] ** 2 + a[i, k] ** 2)
+        theta2 = ca.atan2(margin, a[i, i])
+        theta1 = ca.atan2(a[i, j], -eps * a[i, k])
+        theta3 = ca.atan2(a[j, i], eps * a[k, i])
+    else:
+        margin = ca.sqrt(a[k, j] ** 2 + a[k, k] ** 2)
+        theta2 = ca.atan2(eps * a[k, i], margin)
+        theta1 = ca.atan2(-eps * a[k, j], a[k, k])
+        theta3 = ca.atan2(-eps * a[j, i], a[i, i])
+    # theta1 = 0: A = R_k3(theta3) R_j(theta2)  ->  R_k3(theta3) = A R_j(theta2)^T
+    third = axes[2] - 1
+    m = ca.mtimes(a, _elementary(theta2, axes[1]).T)
+    b, c = (third + 1) % 3, (third + 2) % 3
+    singular = margin < tolerance
+    theta1 = ca.if_else(singular, 0.0, theta1)
+    theta3 = ca.if_else(singular, ca.atan2(m[b, c], m[b, b]), theta3)
+    return ca.vertcat(theta1, theta2, theta3), margin
+
+
+def dcm_to_euler_expression(
+    dcm_BI: Any,
+    sequence: str | tuple[int, int, int],
+    singularity_tolerance: float = _DEFAULT_SINGULARITY_TOLERANCE,
+) -> tuple[Any, Any]:
+    """Euler angles [rad] and singularity margin [-] of a DCM, symbolic or numeric.
+
+    The formulas of :func:`dcm_to_euler` without its checks, for dynamics and optimal
+    control: at the singularity (margin below ``singularity_tolerance``) the angles
+    follow the convention ``theta1 = 0`` instead of raising.
+
+    Parameters
+    ----------
+    dcm_BI : casadi 3x3 or array_like (3, 3)
+        Passive rotation matrix.
+    sequence : str or tuple of int
+        Euler sequence.
+    singularity_tolerance : float
+        Width of the singular band of the margin [-].
+
+    Returns
+    -------
+    angles : casadi 3x1 or numpy.ndarray (3,)
+        ``[theta1, theta2, theta3]`` [rad].
+    margin : casadi scalar or float
+        :math:`|\\cos\\theta_2|` (asymmetric) or :math:`\\sin\\theta_2` (symmetric).
+    """
+    axes = parse_sequence(sequence)
+    return evaluate(
+        _dcm_to_euler_expr, [(dcm_BI, (3, 3), "dcm_BI")], (axes, float(singularity_tolerance))
+    )
+
+
 def dcm_to_euler(
     dcm_BI: ArrayLike,
     sequence: str | tuple[int, int, int],
@@ -365,16 +431,19 @@ def dcm_to_euler(
     for symmetric sequences) and :math:`\\epsilon = +1` for cyclic ``(i, j, k)``:
 
     asymmetric
-        :math:`\\theta_2 = \\arcsin(\\epsilon A_{ki})`,
+        :math:`\\theta_2 = \\mathrm{atan2}(\\epsilon A_{ki}, \\mu)`,
+        :math:`\\mu = |\\cos\\theta_2| = \\sqrt{A_{kj}^2 + A_{kk}^2}`,
         :math:`\\theta_1 = \\mathrm{atan2}(-\\epsilon A_{kj}, A_{kk})`,
         :math:`\\theta_3 = \\mathrm{atan2}(-\\epsilon A_{ji}, A_{ii})`
     symmetric
-        :math:`\\theta_2 = \\arccos A_{ii}`,
+        :math:`\\theta_2 = \\mathrm{atan2}(\\mu, A_{ii})`,
+        :math:`\\mu = \\sin\\theta_2 = \\sqrt{A_{ij}^2 + A_{ik}^2}`,
         :math:`\\theta_1 = \\mathrm{atan2}(A_{ij}, -\\epsilon A_{ik})`,
         :math:`\\theta_3 = \\mathrm{atan2}(A_{ji}, \\epsilon A_{ki})`
 
-    The arcsin/arccos argument is limited to [-1, 1] only to absorb round-off of a
-    matrix already checked to be orthonormal within ``dcm_tolerance``.
+    The atan2 form of :math:`\\theta_2` keeps full precision next to the singularity,
+    where an arccos of :math:`A_{ii} \\approx 1` would be quantised to steps of 1.5e-8
+    rad. The formulas are those of :func:`dcm_to_euler_expression` (one implementation).
 
     References
     ----------
@@ -386,29 +455,11 @@ def dcm_to_euler(
         options = (singularity_tolerance, allow_singular, dcm_tolerance)
         return np.array([dcm_to_euler(matrix, axes, *options) for matrix in stack])
     a = check_dcm(dcm_BI, dcm_tolerance, "dcm_BI")
-    i, j = axes[0] - 1, axes[1] - 1
-    k = 3 - i - j
-    eps = _parity(axes)
-    if _is_symmetric(axes):
-        theta2 = float(np.arccos(np.clip(a[i, i], -1.0, 1.0)))
-        singular = abs(np.sin(theta2)) < singularity_tolerance
-        theta1 = float(np.arctan2(a[i, j], -eps * a[i, k]))
-        theta3 = float(np.arctan2(a[j, i], eps * a[k, i]))
-    else:
-        theta2 = float(np.arcsin(np.clip(eps * a[k, i], -1.0, 1.0)))
-        singular = abs(np.cos(theta2)) < singularity_tolerance
-        theta1 = float(np.arctan2(-eps * a[k, j], a[k, k]))
-        theta3 = float(np.arctan2(-eps * a[j, i], a[i, i]))
-    if singular:
-        if not allow_singular:
-            raise EulerSingularityError(
-                f"Euler sequence {'-'.join(map(str, axes))} is singular for this DCM "
-                f"(theta2 = {theta2!r} rad): theta1 and theta3 are not separable; pass "
-                "allow_singular=True to put the whole rotation into theta3"
-            )
-        # theta1 = 0: A = R_k3(theta3) R_j(theta2)  ->  R_k3(theta3) = A R_j(theta2)^T
-        third = axes[2] - 1
-        m = a @ _elementary(theta2, axes[1]).full().T
-        b, c = (third + 1) % 3, (third + 2) % 3
-        theta1, theta3 = 0.0, float(np.arctan2(m[b, c], m[b, b]))
-    return np.array([theta1, theta2, theta3])
+    angles, margin = dcm_to_euler_expression(a, axes, singularity_tolerance)
+    if margin < singularity_tolerance and not allow_singular:
+        raise EulerSingularityError(
+            f"Euler sequence {'-'.join(map(str, axes))} is singular for this DCM "
+            f"(theta2 = {float(angles[1])!r} rad): theta1 and theta3 are not separable; pass "
+            "allow_singular=True to put the whole rotation into theta3"
+        )
+    return np.asarray(angles, dtype=float).reshape(3)
