@@ -188,12 +188,17 @@ class InitialSection(CaseModel):
 
 
 class SimulationSection(CaseModel):
-    """Duration, output sampling and integrator."""
+    """Duration, output sampling and integrator.
+
+    ``integrator``: ``rk4`` (fixed step ``step``), or the engine's adaptive ``dopri5`` or
+    ``dop853`` at ``tolerance``; ``cvodes``, the name of the former adaptive reference,
+    is read as ``dopri5`` (older case files keep working).
+    """
 
     duration: Time = Field(gt=0.0)
     output_interval: Time = Field(default=1.0, gt=0.0)
     step: Time = Field(default=0.01, gt=0.0)
-    integrator: Literal["rk4", "cvodes"] = "rk4"
+    integrator: Literal["rk4", "dopri5", "dop853", "cvodes"] = "rk4"
     tolerance: float = Field(default=1e-11, gt=0.0, lt=1e-3)
 
     @model_validator(mode="after")

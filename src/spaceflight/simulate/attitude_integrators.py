@@ -10,9 +10,9 @@ they happen; a ``record`` event is kept and the run goes on, a ``stop`` or ``fai
 event ends it at the event time, which becomes the last row.
 
 The integrator of an attitude case (:func:`integrator_settings`): ``"rk4"`` is the
-engine's fixed-step RK4 at the case's ``step``; ``"cvodes"`` (the reference of the
-tests, formerly SUNDIALS CVODES) is now the engine's adaptive Dormand-Prince 5(4) at
-``rtol = atol = tolerance``.
+engine's fixed-step RK4 at the case's ``step``; ``"dopri5"`` and ``"dop853"`` the
+engine's adaptive Dormand-Prince methods at ``rtol = atol = tolerance``; ``"cvodes"``
+(the former reference, SUNDIALS CVODES) is read as ``"dopri5"``.
 
 Fixed-step RK4 runs are accelerated (``accelerate=True``) by :func:`rk4_sampler`: the
 same closed-loop ``rhs`` and ``events`` Functions the engine calls, with the engine's
@@ -87,8 +87,9 @@ def integrator_settings(integrator: str, step: float, tolerance: float, max_step
 
     Parameters
     ----------
-    integrator : {"rk4", "cvodes"}
-        Fixed-step RK4, or the adaptive reference (the engine's dopri5).
+    integrator : {"rk4", "dopri5", "dop853", "cvodes"}
+        Fixed-step RK4, or the engine's adaptive dopri5 or dop853 (``"cvodes"``, the
+        former reference's name, is dopri5).
     step : float
         RK4 step, or dopri5's first trial step, [s].
     tolerance : float
@@ -98,9 +99,9 @@ def integrator_settings(integrator: str, step: float, tolerance: float, max_step
     """
     if integrator == "rk4":
         return IntegratorSettings(method="rk4", step=step, max_steps=2**62)
-    if integrator == "cvodes":
+    if integrator in ("dopri5", "dop853", "cvodes"):
         return IntegratorSettings(
-            method="dopri5",
+            method="dop853" if integrator == "dop853" else "dopri5",
             rtol=tolerance,
             atol=tolerance,
             step=step,
@@ -108,7 +109,9 @@ def integrator_settings(integrator: str, step: float, tolerance: float, max_step
             min_step=1e-9,
             max_steps=2**62,
         )
-    raise ValueError(f"integrator must be 'rk4' or 'cvodes', got {integrator!r}")
+    raise ValueError(
+        f"integrator must be 'rk4', 'dopri5', 'dop853' or 'cvodes', got {integrator!r}"
+    )
 
 
 def output_grid(duration: float, output_interval: float, step: float) -> int:
