@@ -60,3 +60,17 @@ def test_spherical_start_out_of_range(overrides: dict, key: str) -> None:
     with pytest.raises(CaseError) as error:
         load_case(raw)
     assert key in str(error.value)
+
+
+def test_initial_orbit_checks_that_need_the_models_are_case_errors_at_their_key() -> None:
+    """The sub-surface periapsis is found only once the Earth model is built; the API
+    still reports it as a CaseError at the key to change."""
+    import spaceflight
+
+    raw = apply_overrides(
+        read_case("hermes-vega-suborbital").raw, {"initial.allow_subsurface_periapsis": False}
+    )
+    with pytest.raises(CaseError) as error:
+        spaceflight.run(raw)
+    assert error.value.key_path == "initial.semi_major_axis"
+    assert "allow_subsurface_periapsis" in str(error.value)

@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING, Any
 from spaceflight.io.casefile import LoadedCase, list_cases, read_case
 from spaceflight.io.errors import NO_VALUE, CaseError, OptionError, OutputError
 from spaceflight.io.outdir import OutputFolder
+from spaceflight.mission.quantity import FieldError
 from spaceflight.runners.registry import (
     CaseKind,
     find_kind,
@@ -181,8 +182,15 @@ def run(case: CaseLike, progress: bool | ProgressCallback = False) -> Result:
     CaseError
         If ``case`` is not a valid case of a registered kind.
     """
-    model = _as_model(case)
+    model, source = _as_loaded(case)
     runner = runner_for(model)
+    try:
+        return _run_with_progress(model, runner, progress)
+    except FieldError as error:  # a check that needs the built models (an initial orbit)
+        raise CaseError(error.key, NO_VALUE, error.expected, source=source) from None
+
+
+def _run_with_progress(model: Any, runner: Callable[..., Result], progress: Any) -> Result:
     if not progress or not _accepts_progress(runner):
         return runner(model)
     if callable(progress):

@@ -16,6 +16,7 @@ from spaceflight.frames.earth import inertial_to_earth_fixed
 from spaceflight.frames.spherical import earth_fixed_to_spherical, spherical_to_earth_fixed
 from spaceflight.frames.states import OrbitalElements
 from spaceflight.mission.point_mass import OrbitInitial, PointMassCase, SphericalInitial
+from spaceflight.mission.quantity import FieldError
 
 
 @dataclass(frozen=True)
@@ -119,11 +120,12 @@ def _anomaly_at_altitude(
     lo, hi = (1e-9, np.pi - 1e-9) if nu < np.pi else (np.pi + 1e-9, 2.0 * np.pi - 1e-9)
     f = lambda v: _altitude_on_orbit(model, elements, v) - altitude  # noqa: E731
     if f(lo) * f(hi) > 0.0:
-        raise ValueError(
-            f"initial.start_altitude {altitude / 1e3:.1f} km is not crossed by the elements' orbit "
+        raise FieldError(
+            "initial.start_altitude",
+            f"{altitude / 1e3:.1f} km is not crossed by the elements' orbit "
             f"(altitudes {f(lo) / 1e3 + altitude / 1e3:.1f} to "
-            f"{f(hi) / 1e3 + altitude / 1e3:.1f} km "
-            "on this branch)"
+            f"{f(hi) / 1e3 + altitude / 1e3:.1f} km on this branch)",
+            altitude,
         )
     return float(bracketed_root(f, lo, hi, xtol=1e-13))
 
@@ -162,10 +164,12 @@ def orbit_initial_state(
     if spec.deorbit_periapsis_altitude is None:
         h_p = _altitude_on_orbit(model, elements, 0.0)
         if h_p < 0.0 and not spec.allow_subsurface_periapsis:
-            raise ValueError(
-                f"initial: the elements' periapsis lies {-h_p / 1e3:.1f} km below the surface "
+            raise FieldError(
+                "initial.semi_major_axis",
+                f"the elements' periapsis lies {-h_p / 1e3:.1f} km below the surface "
                 f"(periapsis radius {elements.periapsis_radius / 1e3:.1f} km); set "
-                "initial.allow_subsurface_periapsis = true for a suborbital start"
+                "initial.allow_subsurface_periapsis = true for a suborbital start",
+                spec.semi_major_axis,
             )
         if spec.start_altitude is not None:
             elements = replace(
@@ -179,16 +183,19 @@ def orbit_initial_state(
     r_I, v_I = cs.position, cs.velocity
     r_a = float(np.linalg.norm(r_I))
     if spec.deorbit_periapsis_altitude < 0.0 and not spec.allow_subsurface_periapsis:
-        raise ValueError(
-            f"initial.deorbit_periapsis_altitude = {spec.deorbit_periapsis_altitude / 1e3:.1f} km "
-            "puts the periapsis below the surface; allowed: >= 0 km, or set "
-            "initial.allow_subsurface_periapsis = true"
+        raise FieldError(
+            "initial.deorbit_periapsis_altitude",
+            f"{spec.deorbit_periapsis_altitude / 1e3:.1f} km puts the periapsis below the "
+            "surface; allowed: >= 0 km, or set initial.allow_subsurface_periapsis = true",
+            spec.deorbit_periapsis_altitude,
         )
     r_p_new = model.shape.equatorial_radius + spec.deorbit_periapsis_altitude
     if not r_p_new < r_a:
-        raise ValueError(
-            f"initial.deorbit_periapsis_altitude {spec.deorbit_periapsis_altitude / 1e3:.1f} km "
-            f"must put the periapsis below the current radius {r_a / 1e3:.1f} km"
+        raise FieldError(
+            "initial.deorbit_periapsis_altitude",
+            f"{spec.deorbit_periapsis_altitude / 1e3:.1f} km must put the periapsis below the "
+            f"radius at the burn, {r_a / 1e3:.1f} km (the burn lowers the periapsis)",
+            spec.deorbit_periapsis_altitude,
         )
     v_apo = np.sqrt(2.0 * mu * r_p_new / (r_a * (r_a + r_p_new)))
     dv = float(np.linalg.norm(v_I) - v_apo)
@@ -206,10 +213,14 @@ def orbit_initial_state(
     h_i = spec.interface_altitude
     f = lambda nu: _altitude_on_orbit(model, transfer, nu) - h_i  # noqa: E731
     if f(np.pi) < 0.0:
-        raise ValueError(f"initial.interface_altitude {h_i / 1e3:.1f} km lies above the orbit")
+        raise FieldError(
+            "initial.interface_altitude", f"{h_i / 1e3:.1f} km lies above the orbit", h_i
+        )
     if f(2.0 * np.pi) > 0.0:
-        raise ValueError(
-            f"the de-orbit arc never descends to the interface altitude {h_i / 1e3:.1f} km"
+        raise FieldError(
+            "initial.interface_altitude",
+            f"the de-orbit arc never descends to {h_i / 1e3:.1f} km",
+            h_i,
         )
     nu_i = bracketed_root(f, np.pi, 2.0 * np.pi, xtol=1e-13)
     n = np.sqrt(mu / transfer.semi_major_axis**3)
