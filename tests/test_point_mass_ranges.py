@@ -74,3 +74,14 @@ def test_initial_orbit_checks_that_need_the_models_are_case_errors_at_their_key(
         spaceflight.run(raw)
     assert error.value.key_path == "initial.semi_major_axis"
     assert "allow_subsurface_periapsis" in str(error.value)
+
+
+def test_too_small_semi_major_axis_is_blamed_on_itself() -> None:
+    """Issue 7 sec. 4: an orbit too low for a de-orbit was blamed on
+    deorbit_periapsis_altitude; the key to change is the semi-major axis."""
+    import spaceflight
+
+    raw = apply_overrides(read_case("hermes-aoa-bank").raw, {"initial.semi_major_axis": "6400 km"})
+    with pytest.raises(CaseError) as error:
+        spaceflight.run(raw)
+    assert error.value.key_path == "initial.semi_major_axis"

@@ -190,6 +190,15 @@ def orbit_initial_state(
             spec.deorbit_periapsis_altitude,
         )
     r_p_new = model.shape.equatorial_radius + spec.deorbit_periapsis_altitude
+    burn_altitude = _altitude_on_orbit(model, elements, spec.true_anomaly)
+    if burn_altitude < spec.interface_altitude:
+        raise FieldError(
+            "initial.semi_major_axis",
+            f"the orbit puts the de-orbit burn point at {burn_altitude / 1e3:.1f} km, below the "
+            f"interface altitude {spec.interface_altitude / 1e3:.1f} km: the elements (a = "
+            f"{spec.semi_major_axis / 1e3:.1f} km, e = {spec.eccentricity:g}) are too low for a "
+            "de-orbit",
+        )
     if not r_p_new < r_a:
         raise FieldError(
             "initial.deorbit_periapsis_altitude",
