@@ -46,6 +46,8 @@ from typing import TYPE_CHECKING
 
 import casadi as ca
 
+from spaceflight.simulate.runge_kutta import explicit_stages
+
 if TYPE_CHECKING:  # only for the annotation: integrators imports this module
     from spaceflight.simulate.integrators import IntegratorSettings
 
@@ -140,15 +142,9 @@ _GROW_MAX = 6.0  # dop853.f fac2 = 6.0
 
 
 def _stages(f: ca.Function, t, x, p, h) -> list:
-    """The 12 stage derivatives :math:`k_i = f(t + c_i h, x + h\\sum_j a_{ij}k_j, p)`."""
-    ks: list = []
-    for ci, row in zip(NODES, MATRIX, strict=True):
-        xi = x
-        for aij, kj in zip(row, ks, strict=False):
-            if aij != 0.0:
-                xi = xi + h * aij * kj
-        ks.append(f(t + ci * h, xi, p))
-    return ks
+    """The 12 stage derivatives (:func:`~spaceflight.simulate.runge_kutta.explicit_stages`
+    of this tableau)."""
+    return explicit_stages(f, t, x, p, h, MATRIX, NODES)
 
 
 def _combine(x, h, ks: list, weights: tuple[float, ...]):

@@ -27,6 +27,7 @@ from typing import Literal
 import casadi as ca
 
 from spaceflight.simulate import dop853
+from spaceflight.simulate.runge_kutta import explicit_stages
 
 IntegratorName = Literal["dopri5", "rk4", "dop853"]
 
@@ -119,14 +120,8 @@ def rk4_increment(f: ca.Function, t, x, h, *args):
 
 
 def _stages(f: ca.Function, t, x, p, h, a_rows, c):
-    ks = []
-    for ci, row in zip(c, a_rows, strict=True):
-        xi = x
-        for aij, kj in zip(row, ks, strict=False):
-            if aij != 0.0:
-                xi = xi + h * aij * kj
-        ks.append(f(t + ci * h, xi, p))
-    return ks
+    """Stage derivatives of the tableau ``(a_rows, c)`` (:func:`explicit_stages`)."""
+    return explicit_stages(f, t, x, p, h, a_rows, c)
 
 
 def step_function(f: ca.Function, settings: IntegratorSettings) -> ca.Function:
