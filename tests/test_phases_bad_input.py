@@ -91,8 +91,9 @@ def test_bad_input_names_key_and_file(tmp_path: Path, change: dict, key: str, wo
     assert str(case) in done.stderr
 
 
-def test_jump_leaving_no_mass_at_run_time_is_a_named_failure(tmp_path: Path) -> None:
-    # 5 kg set at apogee by the first jump, then a second phase drops 6 kg at its apogee
+def test_jump_leaving_no_mass_at_run_time_names_key_and_file(tmp_path: Path) -> None:
+    # 5 kg set at apogee by the first jump, then a second phase drops 6 kg on the way down:
+    # found only when the jump happens, still a case error (issue 6: exit 2, key and file)
     (tmp_path / "aero.csv").write_text(GOOD_AERO, encoding="utf-8")
     text = CASE.format(aero="aero.csv", target="down", jump='mass = "5 kg"').replace(
         '[[phases]]\nname = "down"\n',
@@ -102,6 +103,6 @@ def test_jump_leaving_no_mass_at_run_time_is_a_named_failure(tmp_path: Path) -> 
     case = tmp_path / "case.toml"
     case.write_text(text, encoding="utf-8")
     done = _cli_run(case, tmp_path / "out")
-    assert done.returncode == 1, done.stdout + done.stderr
-    assert "phases[1].events[0].jump.drop_mass" in done.stdout + done.stderr
-    assert (tmp_path / "out" / "trajectory.csv").is_file()
+    assert done.returncode == 2, done.stdout + done.stderr
+    assert "phases[1].events[0].jump.drop_mass" in done.stderr
+    assert "leaves -1 kg" in done.stderr and str(case) in done.stderr

@@ -291,11 +291,11 @@ def _spherical_at_rest() -> PointMassCase:
 
 def test_spherical_start_at_rest_is_a_case_error() -> None:
     """A spherical state at rest has no flight-path angle or heading: the case is refused
-    at ``initial.speed`` before any run."""
+    at ``initial.speed`` (the key the case-file reader reports) before any run."""
     case, _ = _geostationary_case("cartesian")
     data = case.model_dump()
     data["simulation"]["formulation"] = "spherical"
-    with pytest.raises(ValueError, match="initial.speed"):
+    with pytest.raises(ValueError, match="undefined at rest"):
         PointMassCase.model_validate(data)
 
 

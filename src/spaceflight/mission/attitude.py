@@ -270,9 +270,7 @@ class SweepSection(CaseModel):
     ``damper_angles`` (damper-orientation)."""
 
     spin_rates: AngularRateList | None = None
-    threshold_angle: Annotated[float, Unit("rad"), Field(gt=0.0, le=math.pi)] = math.radians(
-        0.01
-    )
+    threshold_angle: Annotated[float, Unit("rad"), Field(gt=0.0, le=math.pi)] = math.radians(0.01)
     kd_values: DerivativeGainList | None = None
     ki_values: IntegralGainList | None = None
     damper_angles: AngleList | None = None

@@ -95,8 +95,9 @@ class Cr3bpSystemSection(CaseModel):
             return system_from_gm(self.gm_primary, self.gm_secondary, self.distance, self.name)
         mu = SUN_EARTH_MOON_MASS_PARAMETER if self.mass_parameter is None else self.mass_parameter
         n = SUN_EARTH_MOON_MEAN_MOTION if self.mean_motion is None else self.mean_motion
-        return Cr3bpSystem(mass_parameter=mu, length_unit=self.distance, time_unit=1.0 / n,
-                           name=self.name)
+        return Cr3bpSystem(
+            mass_parameter=mu, length_unit=self.distance, time_unit=1.0 / n, name=self.name
+        )
 
 
 class RelativeStateSection(CaseModel):
@@ -118,8 +119,10 @@ class PropagationSection(CaseModel):
     duration: Time = Field(gt=0.0)
     output_step: Time = Field(gt=0.0)
     b_coefficient: float | None = Field(
-        default=None, gt=1.0,
-        description="Override of B in the linear model; default: computed from mu.")
+        default=None,
+        gt=1.0,
+        description="Override of B in the linear model; default: computed from mu.",
+    )
     relative_tolerance: float = Field(default=1e-12, gt=0.0, lt=1e-3)
     absolute_tolerance: float = Field(default=1e-14, gt=0.0, lt=1e-3)
 
@@ -151,8 +154,9 @@ class HaloSection(CaseModel):
     max_abs_z: Length = Field(gt=0.0, description="largest |z| over the orbit")
     family: Literal["northern", "southern"] = "northern"
     output_step: Time = Field(default=86400.0, gt=0.0)
-    tolerance: float = Field(default=1e-12, gt=0.0, lt=1e-6,
-                             description="crossing-velocity tolerance, canonical units")
+    tolerance: float = Field(
+        default=1e-12, gt=0.0, lt=1e-6, description="crossing-velocity tolerance, canonical units"
+    )
 
 
 class Cr3bpHaloCase(CaseModel):
@@ -193,7 +197,8 @@ class StabilityChartSection(CaseModel):
     x: ChartAxisSection
     y: ChartAxisSection
     k_coefficient: float | None = Field(
-        default=None, gt=0.0, description="override of k = 3B; default computed from mu")
+        default=None, gt=0.0, description="override of k = 3B; default computed from mu"
+    )
 
     @model_validator(mode="after")
     def _physical_axes(self) -> StabilityChartSection:
@@ -229,4 +234,6 @@ class AttitudeStabilityCase(CaseModel):
     description: str = ""
     system: Cr3bpSystemSection = Cr3bpSystemSection()
     chart: StabilityChartSection
+
+
 Cr3bpCase = Cr3bpPropagationCase  # older name of the kind = "cr3bp" model

@@ -37,9 +37,34 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from spaceflight.mission.quantity import Angle, CaseModel, Length, Mass, Pressure, Speed, Time
+from spaceflight.mission.quantity import (
+    Angle,
+    CaseModel,
+    FieldError,
+    Length,
+    Mass,
+    Pressure,
+    Speed,
+    Time,
+)
 
 PhaseName = Annotated[str, Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", max_length=64)]
+
+#: names of the events every phase watches on its own; a case event may not take them
+RESERVED_EVENT_NAMES: frozenset[str] = frozenset(
+    {
+        "impact",
+        "time_limit",
+        "target_reached",
+        "target_mach_reached",
+        "skip_out",
+        "singular_state",
+        "zero_speed",
+        "aero_table_limit",
+        "bank_reversal",
+        "propellant_exhausted",
+    }
+)
 
 #: event trigger keys -> the signal each watches (SI), and its default direction
 TRIGGERS: dict[str, tuple[str, str]] = {
@@ -95,7 +120,7 @@ class PhaseEventSpec(CaseModel):
     speed: Speed | None = None
     mach: float | None = None
     mass: Mass | None = None
-    phase_time: Time | None = None
+    phase_time: Annotated[Time, Field(gt=0.0)] | None = None
     time: Time | None = None
     flight_path_angle: Angle | None = None
     dynamic_pressure: Pressure | None = None
@@ -135,6 +160,19 @@ class PhaseEventSpec(CaseModel):
             raise ValueError(
                 f"event {self.name!r}: give exactly one trigger of "
                 f"{', '.join([*TRIGGERS, 'burnout', 'apogee'])}; got {given or 'none'}"
+            )
+        if self.name in RESERVED_EVENT_NAMES:
+            raise FieldError(
+                "name",
+                f"{self.name!r} is the name of an event every phase watches; choose another "
+                f"(reserved: {', '.join(sorted(RESERVED_EVENT_NAMES))})",
+                self.name,
+            )
+        if self.action == "fail" and self.direction == "either":
+            raise FieldError(
+                "direction",
+                "a fail limit is crossed one way: give 'falling' or 'rising'",
+                self.direction,
             )
         if self.action == "goto" and self.target is None:
             raise ValueError(f"event {self.name!r}: action 'goto' needs a target phase")

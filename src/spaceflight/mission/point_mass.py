@@ -388,21 +388,47 @@ class PointMassCase(CaseModel):
                             f"phases[{i}].events[{j}].{key}: no phase named {target!r}; "
                             f"phases are {', '.join(names)}"
                         )
-                mass = self.vehicle_of(phase).mass
+                vehicle = self.vehicle_of(phase)
+                # at burnout the propellant is gone: what is left is the dry mass
+                mass = vehicle.mass - (vehicle.propellant_mass if ev.burnout else 0.0)
                 if (
                     ev.jump is not None
                     and ev.jump.drop_mass is not None
                     and ev.jump.drop_mass >= mass
                 ):
-                    raise ValueError(
-                        f"phases[{i}].events[{j}].jump.drop_mass: dropping "
-                        f"{ev.jump.drop_mass:g} kg from phase {phase.name!r}, whose vehicle has "
-                        f"{mass:g} kg, leaves no mass (must leave > 0 kg)"
+                    raise FieldError(
+                        f"phases[{i}].events[{j}].jump.drop_mass",
+                        f"dropping {ev.jump.drop_mass:g} kg from phase {phase.name!r}, which "
+                        f"has {mass:g} kg {'at burnout' if ev.burnout else 'at its start'}, "
+                        "leaves no mass (must leave > 0 kg)",
+                        ev.jump.drop_mass,
+                    )
+                if ev.burnout and vehicle.propulsion is None:
+                    raise FieldError(
+                        f"phases[{i}].events[{j}].burnout",
+                        f"phase {phase.name!r} has no engine ([vehicle.propulsion]) to burn out",
+                        True,
                     )
             event_names = [e.name for e in phase.events]
             repeated = sorted({n for n in event_names if event_names.count(n) > 1})
             if repeated:
                 raise ValueError(f"phases[{i}].events: event names repeated: {repeated}")
+            if phase.vehicle is not None:
+                missing = [
+                    k
+                    for k in ("aerodynamics", "mass", "reference_area")
+                    if k not in phase.vehicle.model_fields_set
+                ]
+                if missing:
+                    raise FieldError(
+                        f"phases[{i}].vehicle",
+                        "a phase's vehicle replaces the case's [vehicle] whole: give its "
+                        f"{', '.join(missing)} too",
+                    )
+        spawns = [e.spawn.name for p in self.phases for e in p.events if e.spawn is not None]
+        repeated = sorted({n for n in spawns if spawns.count(n) > 1})
+        if repeated:
+            raise ValueError(f"spawned bodies need distinct names; repeated: {repeated}")
         return self
 
     @model_validator(mode="after")
@@ -413,9 +439,32 @@ class PointMassCase(CaseModel):
             and self.simulation.formulation == "spherical"
             and not start.speed > 0.0
         ):
-            raise ValueError(
-                "initial.speed must be > 0 m/s with simulation.formulation = 'spherical' (its "
-                "flight-path angle and heading are undefined at rest); use 'cartesian'"
+            raise FieldError(
+                "initial.speed",
+                "must be > 0 m/s with simulation.formulation = 'spherical' (its flight-path "
+                "angle and heading are undefined at rest); a launch starts at its rail-exit "
+                "speed",
+                start.speed,
+            )
+        first = self.vehicle_of(self.phase_specs()[0])
+        if (
+            isinstance(start, SphericalInitial)
+            and first.propulsion is not None
+            and not (start.speed > 0.0)
+        ):
+            raise FieldError(
+                "initial.speed",
+                "must be > 0 m/s for a powered start: a point mass's thrust acts along its "
+                "velocity, which has no direction at rest; start at the rail-exit speed",
+                start.speed,
+            )
+        samples = self.events.max_time / self.simulation.output_step
+        if samples > 2e7:
+            raise FieldError(
+                "simulation.output_step",
+                f"{self.simulation.output_step:g} s over max_time {self.events.max_time:g} s "
+                f"would give {samples:.3g} samples (at most 2e7)",
+                self.simulation.output_step,
             )
         if isinstance(start, SphericalInitial) and start.altitude <= self.events.impact_altitude:
             raise ValueError(

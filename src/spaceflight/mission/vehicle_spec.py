@@ -14,7 +14,7 @@ from typing import Annotated, Literal
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from spaceflight.guidance.laws import ConstantCommand
-from spaceflight.mission.quantity import Area, CaseModel, Force, Length, Mass, Time
+from spaceflight.mission.quantity import Area, CaseModel, FieldError, Force, Length, Mass, Time
 from spaceflight.vehicle.coefficients import AeroCoefficients, aero_from_csv
 from spaceflight.vehicle.thrust_curve import ThrustCurve, thrust_curve_from_csv
 
@@ -93,6 +93,11 @@ class AeroConstantSpec(CaseModel):
     def values(self) -> dict[str, float]:
         """The given coefficients by name."""
         return {k: v for k, v in self.model_dump().items() if v is not None}
+
+    @model_validator(mode="after")
+    def _usable(self) -> AeroConstantSpec:
+        AeroCoefficients.constant(**self.values())  # the adapter's own check, at this key
+        return self
 
 
 class PropulsionSpec(CaseModel):
@@ -192,6 +197,12 @@ class VehicleSpec(CaseModel):
             raise ValueError("aerodynamics = 'table' needs an [aero_table] section")
         if self.aerodynamics == "constant" and self.aero_coefficients is None:
             raise ValueError("aerodynamics = 'constant' needs an [aero_coefficients] section")
+        if self.propulsion is not None and not self.propellant_mass > 0.0:
+            raise FieldError(
+                "propellant_mass",
+                "an engine needs propellant: give the propellant on board (> 0 kg)",
+                self.propellant_mass,
+            )
         if self.propellant_mass >= self.mass:
             raise ValueError(
                 f"propellant_mass ({self.propellant_mass:g} kg) must be below the mass "

@@ -18,6 +18,7 @@ import pandas as pd
 
 from spaceflight.mission.phases import PhaseEventSpec
 from spaceflight.mission.point_mass import PhaseSpec, PointMassCase
+from spaceflight.mission.quantity import FieldError
 from spaceflight.simulate.engine import Compiled, Integration, compile_system, integrate, sample
 from spaceflight.simulate.integrators import IntegratorSettings
 from spaceflight.simulate.point_mass_build import PointMassSystem, build_system
@@ -90,6 +91,7 @@ class Flight:
     events: list[Event]
     failure: str | None
     spawns: list[Spawn] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
 
     @property
     def trajectory(self) -> pd.DataFrame:
@@ -98,26 +100,52 @@ class Flight:
 
 
 def _jump(
-    case: PointMassCase, system: PointMassSystem, event: PhaseEventSpec, x: np.ndarray
-) -> tuple[np.ndarray, str | None]:
-    """The state after ``event``'s jump, or a failure message naming the key."""
-    layout = system.dynamics.state
+    case: PointMassCase, system: PointMassSystem, event: PhaseEventSpec, x: np.ndarray, t: float
+) -> np.ndarray:
+    """The state after ``event``'s jump.
+
+    Raises
+    ------
+    FieldError
+        The jump would leave no mass (a case error at the jump's key).
+    """
     out = x.copy()
     jump = event.jump
     if jump is None:
-        return out, None
-    k = layout.index("mass")
-    where = _event_key(case, system.phase, event)
+        return out
+    k = system.dynamics.state.index("mass")
     if jump.drop_mass is not None:
         out[k] = x[k] - jump.drop_mass
         if not out[k] > 0.0:
-            return out, (
-                f"{where}.jump.drop_mass: dropping {jump.drop_mass:g} kg from "
-                f"{x[k]:g} kg leaves a mass of {out[k]:g} kg (must stay > 0)"
+            raise FieldError(
+                f"{_event_key(case, system.phase, event)}.jump.drop_mass",
+                f"at t = {t:.3f} s dropping {jump.drop_mass:g} kg from {x[k]:g} kg leaves "
+                f"{out[k]:g} kg (must stay > 0 kg)",
+                jump.drop_mass,
             )
     if jump.mass is not None:
         out[k] = jump.mass
-    return out, None
+    return out
+
+
+def _check_entry(case: PointMassCase, spec: PhaseSpec, mass: float, t: float) -> list[str]:
+    """Warnings on the mass a phase starts with; a case error if its engine has nothing to
+    burn."""
+    i = next(i for i, p in enumerate(case.phase_specs()) if p.name == spec.name)
+    vehicle = case.vehicle_of(spec)
+    if vehicle.propulsion is not None and not mass - vehicle.propellant_mass > 0.0:
+        raise FieldError(
+            f"phases[{i}].vehicle.propellant_mass",
+            f"phase {spec.name!r} begins at t = {t:.3f} s with {mass:g} kg, not more than its "
+            f"{vehicle.propellant_mass:g} kg of propellant",
+            vehicle.propellant_mass,
+        )
+    if spec.vehicle is not None and abs(mass - vehicle.mass) > 1e-6 * vehicle.mass + 1e-6:
+        return [
+            f"phases[{i}].vehicle.mass: phase {spec.name!r} declares {vehicle.mass:g} kg but "
+            f"begins at t = {t:.3f} s with {mass:g} kg; it is flown with {mass:g} kg"
+        ]
+    return []
 
 
 def _event_key(case: PointMassCase, phase: PhaseSpec, event: PhaseEventSpec) -> str:
@@ -213,11 +241,23 @@ def fly(
     runs: list[PhaseRun] = []
     events: list[Event] = []
     spawns: list[Spawn] = []
+    warnings: list[str] = []
     failure: str | None = None
     x, t = np.asarray(x0, dtype=float), float(t0)
+    modes: dict[str, float] = {}
     for _ in range(MAX_PHASE_CHANGES):
         system = build_system(case, spec)
-        flown = fly_phase(system, x, t, settings, progress, parameters)
+        k_mass = system.dynamics.state.index("mass")
+        if runs:  # the first phase's mass is the case's own
+            warnings += _check_entry(case, spec, float(x[k_mass]), t)
+        else:
+            _check_entry(case, spec, float(x[k_mass]), t)
+        # discrete modes (the bank sign) carry over a phase change
+        carried = {m: v for m, v in modes.items() if m in system.closed_loop.modes}
+        flown = fly_phase(system, x, t, settings, progress, carried | dict(parameters or {}))
+        layout = system.closed_loop.vector_layout
+        final = flown.run.parameters[-1]
+        modes = {m: float(final[layout.index(m)]) for m in system.closed_loop.modes.names}
         runs.append(flown)
         events.extend(flown.run.events)
         failure = flown.run.failure
@@ -226,18 +266,19 @@ def fly(
         if failure is not None or event is None or event.action != "goto":
             break
         t, x_event = float(flown.run.times[-1]), flown.run.states[-1]
-        x, failure = _jump(case, system, event, x_event)
-        if failure is not None:
-            failure = f"t = {t:.3f} s: {failure}"
-            break
+        x = _jump(case, system, event, x_event, t)
         if event.spawn is not None:
             child = x_event.copy()
-            k = system.dynamics.state.index("mass")
-            child[k] = event.spawn.mass or (event.jump.drop_mass if event.jump else child[k])
-            spawns.append(Spawn(event.spawn.name, spec.name, t, child, event.spawn.phase))
+            child[k_mass] = event.spawn.mass or (
+                event.jump.drop_mass if event.jump else child[k_mass]
+            )
+            body = event.spawn.name
+            count = sum(1 for s in spawns if s.name == body or s.name.startswith(body + "-"))
+            name_k = body if count == 0 else f"{body}-{count + 1}"  # a spawn inside a loop
+            spawns.append(Spawn(name_k, spec.name, t, child, event.spawn.phase))
         spec = case.phase(event.target)
     else:
         failure = (
             f"t = {t:.3f} s: more than {MAX_PHASE_CHANGES} phase changes (a loop of goto events)"
         )
-    return Flight(name, runs, events, failure, spawns)
+    return Flight(name, runs, events, failure, spawns, warnings)

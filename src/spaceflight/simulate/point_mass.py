@@ -19,6 +19,7 @@ from spaceflight.simulate.result import ConstraintReport, Result, make_summary
 
 __all__ = ["constraint_reports", "run_point_mass_case", "settings_of"]
 
+
 def constraint_reports(flight: Flight) -> list[ConstraintReport]:
     """Peak value and time of each monitored path constraint over a flight.
 
@@ -81,6 +82,7 @@ def _body_summary(
     lon = np.radians(float(last["longitude_deg"]))
     distance, azimuth = inverse_geodesic(shape, origin[0], origin[1], lat, lon)
     end = flight.events[-1] if flight.events else None
+    impact = end is not None and end.name == "impact" and flight.failure is None
     return {
         "name": spawn.name,
         "parent_phase": spawn.parent_phase,
@@ -88,10 +90,12 @@ def _body_summary(
         "end_event": end.name if end else None,
         "end_time_s": float(last["time_s"]),
         "apogee_altitude_m": float(trajectory["altitude_m"].max()),
-        "impact_latitude_deg": float(np.degrees(lat)),
-        "impact_longitude_deg": float(last["longitude_deg"]),
-        "impact_downrange_km": distance / 1e3,
-        "impact_azimuth_deg": float(np.degrees(azimuth)),
+        # impact fields only for a body that reached the ground (null otherwise)
+        "impact_latitude_deg": float(np.degrees(lat)) if impact else None,
+        "impact_longitude_deg": float(last["longitude_deg"]) if impact else None,
+        "impact_downrange_km": distance / 1e3 if impact else None,
+        "impact_azimuth_deg": float(np.degrees(azimuth)) if impact else None,
+        "events": [{"name": e.name, "time_s": float(e.time_s)} for e in flight.events],
         "failure": flight.failure,
     }
 
@@ -138,6 +142,7 @@ def run_point_mass_case(
         )
         warnings += report.warnings
     warnings += _atmosphere_warnings(first, trajectory)
+    warnings += flight.warnings + [w for _, f in children for w in f.warnings]
     final = trajectory.iloc[-1]
     origin = (
         geodetic_from_geocentric_latitude(first.model.shape, start.latitude),

@@ -133,8 +133,12 @@ class PointMassSystem:
             expr = c["time"] - c["phase.start_time"] - threshold
         else:
             expr = c[signal] - threshold
+        direction = ev.crossing()
+        if direction > 0:  # a rising crossing of e is a falling one of -e: the engine's
+            # "already met at the start" check of failure events reads falling functions
+            expr, direction = -expr, -1
         spec = EventSpec(
-            ev.name, ev.crossing(), _ACTIONS[ev.action], message=ev.message, target=ev.target
+            ev.name, direction, _ACTIONS[ev.action], message=ev.message, target=ev.target
         )
         return spec, expr
 
@@ -160,6 +164,17 @@ class PointMassSystem:
         if ev.target_mach is not None:
             out.append((EventSpec("target_mach_reached", -1, "record"), c["mach"] - ev.target_mach))
         out.append((EventSpec("impact", -1, "stop"), c["altitude"] - ev.impact_altitude))
+        if self.model.propulsion is not None:
+            # burning past the declared propellant is a failure, just after any burnout
+            # event the phase declares (a margin of 1e-6 of the propellant plus 0.1 g)
+            prop = self.vehicle.propellant_mass
+            left = c["mass"] - (c["phase.start_mass"] - prop) + (1e-6 * prop + 1e-4)
+            message = (
+                f"phase {self.phase.name!r} has used its propellant_mass ({prop:g} kg) while "
+                "its engine still burns; end the burn with a burnout event (burnout = true) "
+                "or give the propellant on board"
+            )
+            out.append((EventSpec("propellant_exhausted", -1, "failure", message=message), left))
         interface = getattr(self.case.initial, "interface_altitude", None)
         if ev.skip_out and interface is not None:
             action = "stop" if ev.stop_at_skip_out else "record"
