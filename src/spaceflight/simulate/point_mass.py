@@ -121,8 +121,9 @@ def run_point_mass_case(
     The trajectory holds the DESIGN.md point-mass columns and ``phase``; the summary
     adds ``initial_state`` (the computed start state), ``target`` (altitude and Mach at
     the end against the targets), ``downrange_km``, ``phases`` (each phase's start, end
-    and final state), ``bodies`` (each spawned body's end and impact point, distances
-    from the mission's start on the case's spheroid) and ``warnings`` (aerodynamic-table
+    and final state), ``bodies`` (each spawned body's end, its events and, when it reached
+    the ground, its impact point: geodetic latitude, distance and azimuth from the
+    mission's start along the geodesic of the case's spheroid) and ``warnings`` (aerodynamic-table
     and atmosphere range reports). Spawned bodies' trajectories are in
     ``Result.extras["bodies"]`` (name -> DataFrame).
     """
