@@ -88,6 +88,10 @@ def test_a_declared_mass_that_differs_from_the_arriving_one_is_reported() -> Non
     assert any("phases[1].vehicle.mass" in w for w in result.summary["warnings"])
 
 
+def _reversals(result) -> list[float]:
+    return [e["time_s"] for e in result.summary["events"] if e["name"] == "bank_reversal"]
+
+
 def test_a_phase_change_without_a_jump_leaves_the_bank_sign_alone() -> None:
     """Hermes with bank reversals, split in two phases at 917 s: the same flight."""
     base = load_case("hermes-aoa-bank").model_dump()
@@ -104,8 +108,7 @@ def test_a_phase_change_without_a_jump_leaves_the_bank_sign_alone() -> None:
         dict(name="b"),
     ]
     two = run_point_mass_case(PointMassCase.model_validate(split))
-    flips = lambda r: [e["time_s"] for e in r.summary["events"] if e["name"] == "bank_reversal"]  # noqa: E731
-    assert flips(one) and np.allclose(flips(one), flips(two), atol=1e-3)
+    assert _reversals(one) and np.allclose(_reversals(one), _reversals(two), atol=1e-3)
     assert two.summary["final"]["longitude_deg"] == pytest.approx(
         one.summary["final"]["longitude_deg"], abs=1e-5
     )
