@@ -24,6 +24,7 @@ from scipy.linalg import expm
 from spaceflight.dynamics.base import ControlledDynamics, Named
 from spaceflight.dynamics.layout import Layout, Variable
 from spaceflight.guidance.base import SampledLaw
+from spaceflight.simulate.cloop import sample_keeps_events
 from spaceflight.simulate.closed_loop import close_loop
 from spaceflight.simulate.codegen import compiler
 from spaceflight.simulate.engine import compile_system, integrate, states_at
@@ -79,13 +80,13 @@ def _crossing(context):
 DRIVERS = ["python"] + (["c"] if compiler() is not None else [])
 
 
-def _run(period, driver="python", t_end=3.0):
+def _run(period, driver="python", t_end=3.0, settings=SETTINGS, events=_crossing):
     law = Feedback() if period is None else SampledLaw(Feedback(), period)
-    loop = close_loop(DoubleIntegrator(), [law], events=_crossing, name="zoh")
-    compiled = compile_system(loop.system, SETTINGS, codegen=driver == "c")
+    loop = close_loop(DoubleIntegrator(), [law], events=events, name="zoh")
+    compiled = compile_system(loop.system, settings, codegen=driver == "c")
     assert compiled.backend.startswith("c") == (driver == "c")
     x0 = loop.state.pack({"y": X0[0], "v": X0[1]} | {n: 0.0 for n in loop.held.names})
-    run = integrate(loop.system, x0, loop.nominal_vector(), t_end, SETTINGS, compiled=compiled)
+    run = integrate(loop.system, x0, loop.nominal_vector(), t_end, settings, compiled=compiled)
     assert run.failure is None
     return loop, run, compiled
 
@@ -182,3 +183,40 @@ def test_batch_runs_sample_as_single_runs(driver):
     for i, y0 in enumerate((1.0, 0.5, -2.0)):
         exact = _discrete(0.1, 30) * y0  # linear in the initial state (v0 = 0)
         assert batch.end_state[i][:2] == pytest.approx(exact[-1], abs=1e-10)
+
+
+def _held_crossing(context):  # an event on the held command itself
+    return [(EventSpec("u_zero", 1, "record"), context["u"])]
+
+
+def test_events_re_evaluated_after_sampling_only_where_they_depend_on_it():
+    for events, keeps in ((_crossing, True), (_held_crossing, False)):
+        loop = close_loop(DoubleIntegrator(), [SampledLaw(Feedback(), 0.1)], events=events)
+        assert sample_keeps_events(loop.system.sample, loop.system.events) is keeps
+
+
+@pytest.mark.parametrize("driver", DRIVERS)
+def test_a_sample_is_not_a_crossing_of_an_event_on_the_held_command(driver):
+    # u_k = -K x_k changes sign only at sample instants, where the event function jumps:
+    # the loop re-evaluates it after the sampling (its state changed), so the jump is no
+    # crossing (loop.py); skipping that re-evaluation would report one
+    period = 0.1
+    _, run, _ = _run(period, driver, events=_held_crossing)
+    exact = _discrete(period, 30)
+    assert np.any(np.diff(np.sign(-(K1 * exact[:, 0] + K2 * exact[:, 1]))) > 0)
+    assert [e for e in run.events if e.name == "u_zero"] == []
+
+
+@pytest.mark.parametrize("driver", DRIVERS)
+def test_rk4_over_each_hold_interval_is_the_exact_discrete_solution(driver):
+    # constant control over a hold interval: the double integrator's solution is a
+    # parabola, which the classical RK4 step (order 4) integrates exactly
+    period = 0.1
+    rk4 = IntegratorSettings("rk4", step=period, max_step=period)
+    loop, run, compiled = _run(period, driver, settings=rk4)
+    n = 30
+    instants = np.arange(n + 1) * period
+    on = [int(np.argmin(np.abs(run.times - t))) for t in instants]
+    assert np.max(np.abs(run.times[on] - instants)) < 1e-12
+    states = np.asarray(run.states)[on][:, :2]
+    assert np.max(np.abs(states - _discrete(period, n))) < 1e-12  # m, m/s

@@ -23,7 +23,7 @@ from spaceflight.vehicle.propulsion import (
     RocketEngine,
     evaluate_rocket,
 )
-from spaceflight.vehicle.thrust_curve import ThrustCurve, thrust_curve_from_csv
+from spaceflight.vehicle.thrust_curve import BURN_EDGE, ThrustCurve, thrust_curve_from_csv
 
 G0 = 9.80665
 SEA_LEVEL = 101_325.0
@@ -121,8 +121,11 @@ def test_throttle_scales_mass_flow_and_burn_window() -> None:
     np.testing.assert_allclose(mdot, [500.0 / (G0 * 250.0), 1000.0 / (G0 * 250.0)], rtol=1e-15)
     np.testing.assert_allclose(thrust, [500.0, 1000.0], rtol=1e-15)
     # zero thrust and flow before ignition and after the last node (burnout), also at
-    # sea level where the exit-pressure term would otherwise remain
-    thrust, mdot = TRAPEZOID.evaluate(1.0, SEA_LEVEL, time=[-0.1, 4.0 + 1e-9, 100.0])
+    # sea level where the exit-pressure term would otherwise remain (the window's edges
+    # are closed to within BURN_EDGE: a clock rounding errors past them still burns)
+    thrust, mdot = TRAPEZOID.evaluate(
+        1.0, SEA_LEVEL, time=[-2 * BURN_EDGE, 4.0 + 2 * BURN_EDGE, 100.0]
+    )
     np.testing.assert_array_equal(thrust, 0.0)
     np.testing.assert_array_equal(mdot, 0.0)
     assert TRAPEZOID.end_time == 4.0 and TRAPEZOID.needs() == ("time",)
@@ -206,3 +209,14 @@ def test_bad_curves(kwargs: dict, match: str) -> None:
     base.update(kwargs)
     with pytest.raises(ValueError, match=match):
         ThrustCurve(**base)
+
+
+def test_burn_window_edges_closed_for_a_clock_rounding_past_them() -> None:
+    # a step ending on the burnout instant evaluates its last stage a few rounding
+    # errors past it (330 s = 230 s + 100 s on a 10 ms clock): still the full mass flow
+    curve = ThrustCurve(52955.91, 270.0, 0.1, burn_time=100.0)
+    flow = 52955.91 / (G0 * 270.0)
+    time = np.array([-4e-14, 0.0, 100.0, 100.0 + 5.7e-14])
+    thrust, mdot = curve.evaluate(1.0, 0.0, time=time)
+    np.testing.assert_allclose(mdot, flow, rtol=1e-15)
+    np.testing.assert_allclose(thrust, 52955.91, rtol=1e-15)

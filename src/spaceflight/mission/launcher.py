@@ -38,7 +38,8 @@ rigid_body`) through phases of the one phase loop. Sections:
     a ``goto`` with ``jump`` and ``spawn`` is a separation). Every phase ends at ground
     impact (``impact``).
 ``[simulation]``
-    integrator, tolerances, output step and time limit.
+    integrator (and ``sampled_integrator``: the method of the phases under the sampled
+    controller), tolerances, output step and time limit.
 
 Bad input names its key (issue 8's list): inconsistent stage masses, a burn time that
 is not positive, a centre of gravity outside the body (all in ``mass_properties``), a
@@ -318,9 +319,18 @@ class EarthSpec(CaseModel):
 
 
 class LauncherSimulationSpec(CaseModel):
-    """Integrator settings, output step [s] and time limit [s]."""
+    """Integrator settings, output step [s] and time limit [s].
+
+    ``sampled_integrator = "rk4"``: the phases under the sampled controller
+    (``control.sample_rate`` > 0) take one classical Runge-Kutta step per hold interval,
+    as a fixed-step simulator runs a digital controller's frame (the controls are
+    constant over the interval, the right-hand side smooth); the other phases (spent
+    bodies, a continuous controller) keep ``integrator``. Unset: ``integrator`` in every
+    phase.
+    """
 
     integrator: Literal["dop853", "dopri5", "rk4"] = "dop853"
+    sampled_integrator: Literal["rk4"] | None = None
     rtol: Annotated[float, Field(gt=0.0)] = 1e-8
     atol: Annotated[float, Field(gt=0.0)] = 1e-8
     step: Annotated[Time, Field(gt=0.0)] = 0.01

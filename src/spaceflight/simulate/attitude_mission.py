@@ -131,6 +131,11 @@ class AttitudePhaseSystem:
         """``simulation.output_interval``, [s]."""
         return self.case.simulation.output_interval
 
+    @property
+    def integrator(self) -> None:
+        """None: the mission's integrator settings in every phase."""
+        return None
+
     def start(
         self, x0: np.ndarray, t0: float, values: dict[str, float]
     ) -> tuple[np.ndarray, float]:

@@ -50,6 +50,20 @@ def _renamed(fn: ca.Function, name: str) -> ca.Function:
     return ca.Function(name, args, outs, fn.name_in(), fn.name_out())
 
 
+def sample_keeps_events(sample: ca.Function, events: ca.Function) -> bool:
+    """True when no event function depends on a state the zero-order hold's ``sample``
+    may change (structurally: the state components ``sample`` does not return as they
+    are, against the events' Jacobian sparsity), so the events at a step's end need no
+    re-evaluation after the sampling."""
+    if not sample.is_a("SXFunction"):
+        return False  # no structural comparison of MX graphs: re-evaluate
+    nx = sample.size1_in(1)
+    t, x, p = ca.SX.sym("t"), ca.SX.sym("x", nx), ca.SX.sym("p", sample.size1_in(2))
+    held = ca.densify(sample(t, x, p))
+    changed = {i for i in range(nx) if not ca.is_equal(held[i], x[i])}
+    return changed.isdisjoint(events.sparsity_jac(1, 0).get_col())
+
+
 def build_library(functions: dict[str, ca.Function | None]) -> Path | None:
     """Generate, compile and cache the driver library of one system.
 
@@ -74,8 +88,16 @@ def build_library(functions: dict[str, ca.Function | None]) -> Path | None:
     fns = [_renamed(functions[n], f"sfl_{n}") for n in _NAMES if functions.get(n) is not None]
     has_carry = functions.get("carry") is not None
     has_sample = functions.get("sample") is not None
+    defines = '#define SFL_EXPORT __attribute__((visibility("default")))\n'
+    if has_carry:
+        defines += "#define SFL_HAS_CARRY 1\n"
+    if has_sample:
+        defines += "#define SFL_HAS_SAMPLE 1\n"
+        if sample_keeps_events(functions["sample"], functions["events"]):
+            defines += "#define SFL_SAMPLE_KEEPS_EVENTS 1\n"
     digest = hashlib.sha256(
-        "\n".join([f.serialize() for f in fns] + [driver_c.SOURCE, " ".join(FLAGS)]).encode()
+        "\n".join([f.serialize() for f in fns] + [defines, driver_c.SOURCE, " ".join(FLAGS)])
+        .encode()
     ).hexdigest()[:20]
     name = f"sfl_loop_{digest}"
     library = cache_dir() / f"{name}.so"
@@ -88,11 +110,6 @@ def build_library(functions: dict[str, ca.Function | None]) -> Path | None:
                 gen.add(f)
             gen.generate(tmp + os.sep)
             source = Path(tmp) / f"{name}.c"
-            defines = '#define SFL_EXPORT __attribute__((visibility("default")))\n'
-            if has_carry:
-                defines += "#define SFL_HAS_CARRY 1\n"
-            if has_sample:
-                defines += "#define SFL_HAS_SAMPLE 1\n"
             source.write_text(source.read_text() + defines + driver_c.SOURCE)
             compile_shared(cc, source, library, FLAGS, link=("-Wl,-Bsymbolic",), timeout=900)
         return library

@@ -292,7 +292,10 @@ static void advance(ctx_t* c, st_t* s, out_t* o) {
     c->z[0] = t; c->z[1] = *s->h;
     memcpy(c->z + 2, s->x, sizeof(double) * nx);
     if (ns > 0) memcpy(c->z + 2 + nx, s->s, sizeof(double) * ns);
-    if (c->ny > 0) { /* the step with the outputs at its end point */
+    /* a step that reaches the sample instant is recorded after the sampling, with the
+       outputs there: its end point's outputs are not needed */
+    int with_y = c->ny > 0 && !(sampling && t + *s->h >= t_stop);
+    if (with_y) { /* the step with the outputs at its end point */
       c->arg[0] = c->z; c->arg[1] = s->p; c->arg[2] = &t_stop; c->arg[3] = c->tol;
       c->res[0] = c->zn; c->res[1] = c->rec; c->res[2] = c->en; c->res[3] = c->yn;
       sfl_step_y(c->arg, c->res, c->iw, c->w, 0);
@@ -368,10 +371,12 @@ static void advance(ctx_t* c, st_t* s, out_t* o) {
       *s->t = t_new = t_stop;
       sample_state(c, t_new, s->x, s->p);
       if (ns > 0) carry(c, t_new, s->x, s->p, s->s);
+#ifndef SFL_SAMPLE_KEEPS_EVENTS /* else the events do not depend on what sampling sets */
       ev_at(c, t_new, s->x, s->p, s->e);
+#endif
       add_point(c, s, o, t_new, s->x, s->p, 0);
     } else {
-      add_point(c, s, o, t_new, x_new, s->p, c->yn);
+      add_point(c, s, o, t_new, x_new, s->p, with_y ? c->yn : 0);
     }
     s->cnt[C_STREAK] = h_taken < c->min_step ? s->cnt[C_STREAK] + 1.0 : 0.0;
     if (s->cnt[C_STREAK] >= c->streak_max) { fail(s, F_MINSTEP, t_new, 0.0, -1); break; }

@@ -224,6 +224,17 @@ class LauncherPhaseSystem:
         """``simulation.output_step`` [s]."""
         return self.case.simulation.output_step
 
+    @property
+    def integrator(self) -> IntegratorSettings | None:
+        """A phase under the sampled controller with ``simulation.sampled_integrator =
+        "rk4"``: the classical RK4 step over each hold interval (step = the sample period,
+        steps end on the sample instants); None (the case's ``integrator``) otherwise."""
+        s, rate = self.case.simulation, self.case.control.sample_rate
+        if s.sampled_integrator is None or not self.phase.controlled or rate <= 0.0:
+            return None
+        return IntegratorSettings(s.sampled_integrator, rtol=s.rtol, atol=s.atol,
+                                  step=1.0 / rate, max_step=1.0 / rate)  # fmt: skip
+
     def start(
         self, x0: np.ndarray, t0: float, values: dict[str, float]
     ) -> tuple[np.ndarray, float]:

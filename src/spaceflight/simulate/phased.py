@@ -102,6 +102,11 @@ class PhaseSystem(Protocol):
     @property
     def output_step(self) -> float: ...
 
+    @property
+    def integrator(self) -> IntegratorSettings | None:
+        """The phase's own integrator settings; None: the mission's ``settings``."""
+        ...
+
     def start(
         self, x0: np.ndarray, t0: float, values: dict[str, float]
     ) -> tuple[np.ndarray, float]:
@@ -419,9 +424,8 @@ def fly(
         entry = system.entry_warnings(x, t, first=not runs)
         warnings += entry if runs else []  # the first phase's state is the case's own
         carried = {m: v for m, v in modes.items() if m in system.closed_loop.modes}
-        flown = fly_phase(
-            system, x, t, mission.settings, progress, carried | dict(parameters or {})
-        )
+        settings = system.integrator or mission.settings
+        flown = fly_phase(system, x, t, settings, progress, carried | dict(parameters or {}))
         layout = system.closed_loop.vector_layout
         final = flown.run.parameters[-1]
         modes = {m: float(final[layout.index(m)]) for m in system.closed_loop.modes.names}

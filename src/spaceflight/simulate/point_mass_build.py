@@ -165,6 +165,11 @@ class PointMassSystem:
         """``simulation.output_step``, [s]."""
         return self.case.simulation.output_step
 
+    @property
+    def integrator(self) -> None:
+        """None: the mission's integrator settings in every phase."""
+        return None
+
     def start(
         self, x0: np.ndarray, t0: float, values: dict[str, float]
     ) -> tuple[np.ndarray, float]:

@@ -33,7 +33,12 @@ and its last node is the burn time; constants and altitude or pressure tables bu
 the ``burn_time`` given, or for as long as the mission lets them (``burn_time=None``).
 Outside the window thrust **and** mass flow are zero (burnout; not ignited yet for a
 negative time), a switch the simulator should locate with an event on
-:meth:`ThrustCurve.burnout_expression`. An altitude or pressure table is evaluated at its
+:meth:`ThrustCurve.burnout_expression`. The window's edges are closed to within
+:data:`BURN_EDGE` (1 ns): a step that ends on the burnout instant, its clock a few
+rounding errors past it, evaluates its last stage burning, as the event that ends the
+burn there says (a fixed-step Runge-Kutta step weighs its end-point stage; without the
+margin one step of a 100 Hz RK4 loses a sixth of its mass flow). An altitude or
+pressure table is evaluated at its
 edge values outside its range (the table declares it: :meth:`ThrustCurve.range_warnings`
 reports samples beyond the edges).
 
@@ -64,6 +69,7 @@ from spaceflight.vehicle.propulsion import (
 )
 
 __all__ = [
+    "BURN_EDGE",
     "ThrustCurve",
     "THRUST_VARIABLES",
     "thrust_curve_from_csv",
@@ -74,6 +80,8 @@ Expression = Any  # casadi.SX, casadi.MX, casadi.DM or float
 Variable = Literal["time", "altitude", "ambient_pressure"]
 #: Variables a thrust table may be given against.
 THRUST_VARIABLES: tuple[str, ...] = ("time", "altitude", "ambient_pressure")
+#: Margin of the burn window's closed edges, [s] (module docstring).
+BURN_EDGE = 1e-9
 
 
 def _floats(name: str, values: Any) -> tuple[float, ...]:
@@ -281,7 +289,7 @@ class ThrustCurve:
         -------
         thrust, mass_flow_rate : expression
             From :func:`~spaceflight.vehicle.propulsion.thrust_equation`; both zero
-            outside ``0 <= time <= end_time``.
+            outside ``0 <= time <= end_time`` (closed to within :data:`BURN_EDGE`).
 
         Raises
         ------
@@ -306,7 +314,7 @@ class ThrustCurve:
         if self.end_time is None:
             return thrust, mass_flow
         time = flight["time"]
-        burning = ca.logic_and(time >= 0.0, time <= self.end_time)
+        burning = ca.logic_and(time >= -BURN_EDGE, time <= self.end_time + BURN_EDGE)
         return ca.if_else(burning, thrust, 0.0), ca.if_else(burning, mass_flow, 0.0)
 
     def evaluate(
