@@ -15,9 +15,11 @@ with every spent stage flown to impact, side by side in one run with
   interval, the held commands updated by the phase's ``sample`` Function, as the
   engine does); target: ours at least 10x faster.
 
-The shipped case's controller runs at 100 Hz with a zero-order hold; the same case
-with the controller continuous (``control.sample_rate = 0``) is timed too, since the
-hold's 33,000 sample instants, each ending an integration step, set the cost.
+The shipped case's controller runs at 100 Hz with a zero-order hold, its phases taking
+one RK4 step per 10 ms hold interval (``simulation.sampled_integrator``; the spent
+bodies DOP853); the same case with the controller continuous (``control.sample_rate =
+0``, DOP853 throughout) is timed too. The runs are interleaved (each repeat runs ours,
+the continuous variant and RocketPy once), so that both tools see the same load.
 
 Timed: ``run_launcher_case`` whole (mass checks, every phase and spent body, their
 output samples, the summary), after a warm-up run that builds the phases, compiles
@@ -124,26 +126,44 @@ def _continuous():
     return validate_case(LauncherCase, raw, CASE, loaded.folder)
 
 
-def _time_case(case, repeat: int, label: str):
-    """Median wall time [s] of ``run_launcher_case(case)`` after a warm-up, printed."""
+def _case_runner(case, label: str):
+    """A warmed-up callable timing ``run_launcher_case(case)`` once (wall [s], result)."""
     start = time.perf_counter()
-    result = launcher_run.run_launcher_case(case)  # warm-up: C code, the reference run
-    warm = time.perf_counter() - start
-    times = []
-    for _ in range(repeat):
+    launcher_run.run_launcher_case(case)  # warm-up: C code, the reference run
+    print(f"spaceflight {label}: first run, with compilation and the reference: "
+          f"{time.perf_counter() - start:.1f} s")  # fmt: skip
+
+    def run():
         start = time.perf_counter()
         result = launcher_run.run_launcher_case(case)
-        times.append(time.perf_counter() - start)
-    median = statistics.median(times)
+        return time.perf_counter() - start, result
+
+    return run
+
+
+def _describe(label: str, median: float, repeat: int, result) -> None:
     end = result.summary["events"][-1]
     bodies = ", ".join(f"{b['name']} {b['end_event']} at {b['end_time_s']:.1f} s"
                        for b in result.summary["bodies"])  # fmt: skip
     apogee = result.summary["orbit"]["apogee_altitude_m"] / 1e3
-    print(f"spaceflight {label}: whole flight, median of {repeat}: {median:.3f} s (first "
-          f"run, with compilation and the reference: {warm:.1f} s); main body {end['name']} "
-          f"at {end['time_s']:.1f} s; {bodies}; injection-orbit apogee {apogee:.2f} km; "
-          f"failure {result.failure}")  # fmt: skip
-    return median, result
+    print(f"spaceflight {label}: whole flight, median of {repeat}: {median:.3f} s; main body "
+          f"{end['name']} at {end['time_s']:.1f} s; {bodies}; injection-orbit apogee "
+          f"{apogee:.2f} km; failure {result.failure}")  # fmt: skip
+
+
+def _peer_runner(data):
+    """RocketPy's Calisto flight as a warmed-up callable, or None (with the reason)."""
+    try:
+        import rocketpy  # noqa: F401
+        from rocketpy_calisto import flight_runner
+    except ImportError:
+        print("RocketPy not installed: the Calisto comparison is skipped")
+        return None
+    if data is None or not (Path(data) / "motors").is_dir():
+        print("RocketPy's data folder not given (--data or ROCKETPY_DATA): skipped")
+        return None
+    fly = flight_runner(Path(data))
+    return lambda: fly()[0]
 
 
 def main() -> int:
@@ -154,29 +174,34 @@ def main() -> int:
     args = parser.parse_args()
 
     case = load_case(CASE)
-    ours, result = _time_case(case, args.repeat, f"{CASE} (100 Hz zero-order hold)")
-    continuous, _ = _time_case(
-        _continuous(), args.repeat, f"{CASE} with control.sample_rate = 0 (continuous)"
-    )
-
-    try:
-        import rocketpy  # noqa: F401
-        from rocketpy_calisto import time_flight
-    except ImportError:
-        print("RocketPy not installed: the Calisto comparison is skipped")
-    else:
-        if args.data is None or not (Path(args.data) / "motors").is_dir():
-            print("RocketPy's data folder not given (--data or ROCKETPY_DATA): skipped")
-        else:
-            peer = time_flight(Path(args.data), max(args.repeat, 3))
-            print(f"RocketPy Calisto, whole flight: median {peer['median_s']:.3f} s "
-                  f"(apogee {peer['apogee_m']:.0f} m AGL, {peer['flight_time_s']:.0f} s of "
-                  f"flight)")  # fmt: skip
-            for label, mine in (("100 Hz", ours), ("continuous", continuous)):
-                ratio = peer["median_s"] / mine
-                verdict = "meets" if ratio >= TARGET_ROCKETPY else "MISSES"
-                print(f"  ratio RocketPy / spaceflight ({label}) = {ratio:.2f}x ({verdict} "
-                      f"the >= {TARGET_ROCKETPY:g}x target)")  # fmt: skip
+    labels = {"100 Hz": f"{CASE} (100 Hz zero-order hold)",
+              "continuous": f"{CASE} with control.sample_rate = 0 (continuous)"}  # fmt: skip
+    runners = {"100 Hz": _case_runner(case, labels["100 Hz"]),
+               "continuous": _case_runner(_continuous(), labels["continuous"])}  # fmt: skip
+    peer = _peer_runner(args.data)
+    # interleaved: every repeat runs each side once, so both see the same machine load
+    times: dict[str, list[float]] = {k: [] for k in runners}
+    peer_times: list[float] = []
+    results = {}
+    for _ in range(args.repeat):
+        for key, run in runners.items():
+            seconds, results[key] = run()
+            times[key].append(seconds)
+        if peer is not None:
+            peer_times.append(peer())
+    medians = {k: statistics.median(v) for k, v in times.items()}
+    for key in runners:
+        _describe(labels[key], medians[key], args.repeat, results[key])
+    ours = medians["100 Hz"]
+    if peer is not None:
+        peer_s = statistics.median(peer_times)
+        print(f"RocketPy Calisto, whole flight (interleaved with ours): median {peer_s:.3f} s "
+              f"of {args.repeat}")  # fmt: skip
+        for label, mine in medians.items():
+            ratio = peer_s / mine
+            verdict = "meets" if ratio >= TARGET_ROCKETPY else "MISSES"
+            print(f"  ratio RocketPy / spaceflight ({label}) = {ratio:.2f}x ({verdict} "
+                  f"the >= {TARGET_ROCKETPY:g}x target)")  # fmt: skip
 
     if args.skip_scipy:
         return 0

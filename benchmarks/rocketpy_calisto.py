@@ -87,18 +87,33 @@ def calisto(data: Path):
     return env, rocket
 
 
-def time_flight(data: Path, repeat: int = 5) -> dict[str, float]:
-    """Median wall time of ``Flight(...)`` (the whole flight) over ``repeat`` runs [s],
-    after one warm-up; with the flight's apogee and its end time."""
+def flight_runner(data: Path):
+    """A callable that flies Calisto once and returns (wall time [s], the Flight); built
+    and warmed up here (one flight), so that a caller can interleave its runs with
+    another tool's under the same machine load."""
     from rocketpy import Flight
 
     env, rocket = calisto(data)
-    flight = Flight(rocket=rocket, environment=env, rail_length=5.2, inclination=85, heading=0)
-    times = []
-    for _ in range(repeat):
+    Flight(rocket=rocket, environment=env, rail_length=5.2, inclination=85, heading=0)
+
+    def fly():
         start = time.perf_counter()
         flight = Flight(rocket=rocket, environment=env, rail_length=5.2, inclination=85, heading=0)
-        times.append(time.perf_counter() - start)
+        return time.perf_counter() - start, flight
+
+    return fly
+
+
+def time_flight(data: Path, repeat: int = 5) -> dict[str, float]:
+    """Median wall time of ``Flight(...)`` (the whole flight) over ``repeat`` runs [s],
+    after one warm-up; with the flight's apogee and its end time."""
+
+    fly = flight_runner(data)
+    times, flight = [], None
+    for _ in range(repeat):
+        seconds, flight = fly()
+        times.append(seconds)
+    env = flight.env
     return {
         "median_s": statistics.median(times),
         "min_s": min(times),
