@@ -36,6 +36,7 @@ PARAMETERS = Layout(
         Variable("thrust_scale", "1", 0.1, 0.0, float("inf"), 1.0),
         Variable("ignition_time", "s", 10.0, nominal=0.0),
         Variable("force_scale", "1", 0.1, 0.0, float("inf"), 1.0),
+        Variable("specific_impulse_scale", "1", 0.1, 0.0, float("inf"), 1.0),
     ]
 )
 #: Names of the model parameters, in vector order.
@@ -196,7 +197,11 @@ def propulsive_force(
     from the ``ignition_time`` parameter, and given the altitude, Mach number and
     density (an air-breathing engine's inputs); both thrust and mass flow are multiplied
     by ``thrust_scale`` (a dispersion of the propellant flow at constant specific
-    impulse) and by ``force_scale`` (engines scaled with the vehicle, seed 003).
+    impulse) and by ``force_scale`` (engines scaled with the vehicle, seed 003). The
+    thrust alone is multiplied by ``specific_impulse_scale`` :math:`k_I`: at the same
+    mass flow :math:`\\dot m`, :math:`T = k_I I_{sp} g_0 \\dot m` scales every specific
+    impulse (vacuum and at the ambient pressure, Sutton & Biblarz 2017 eq. 2-5) by
+    :math:`k_I`, the exhaust speed with it.
     """
     if model.propulsion is None:
         return 0.0, 0.0
@@ -209,7 +214,7 @@ def propulsive_force(
         density=conditions["density"],
     )
     k = parameters["thrust_scale"] * parameters["force_scale"]
-    return k * thrust, k * mass_flow
+    return k * parameters["specific_impulse_scale"] * thrust, k * mass_flow
 
 
 def body_load_factors(
