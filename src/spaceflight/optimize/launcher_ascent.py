@@ -16,7 +16,8 @@ launch frame), posed as a four-phase problem of :mod:`spaceflight.optimize.ocp`:
 ``stage_3``
     the third-stage burn (100 s), ending on the 300 km circular orbit (radius
     :math:`R_e` + 300 km, zero radial speed, circular speed;
-    :func:`~spaceflight.optimize.ocp.boundary.circular_orbit`).
+    :func:`~spaceflight.optimize.ocp.boundary.circular_orbit`) in the plane of the
+    launch azimuth (:func:`target_inclination`).
 
 The controls are the pitch and the yaw; the solid motors burn at full throttle, their
 Table 1 propellant in their Table 1 burn time (each burn phase's fixed duration is the
@@ -31,15 +32,13 @@ specific impulse, the same on every stage, with which Table 1 reaches the orbit.
 The angle of attack is bounded in the two atmospheric burns (:data:`MAX_ANGLE_OF_ATTACK`,
 a stand-in of the load limit a launcher's trajectory design holds; the seed gives none).
 
-Run ``python -m spaceflight.optimize.launcher_ascent [--json PATH]``.
+Run ``python tools/launcher_ascent.py [--json PATH]`` (it reads the reference case
+file and calls :func:`solve_ascent`).
 """
 
 from __future__ import annotations
 
-import argparse
-import json
 import math
-import sys
 from dataclasses import dataclass
 from typing import Any
 
@@ -48,7 +47,6 @@ import numpy as np
 from spaceflight.dynamics.layout import Layout, Variable
 from spaceflight.dynamics.point_mass import PointMassDynamics
 from spaceflight.frames.spherical import spherical_to_earth_fixed
-from spaceflight.io.casefile import load_case
 from spaceflight.optimize.ocp import (
     Constraint,
     Link,
@@ -63,6 +61,7 @@ from spaceflight.optimize.ocp import (
     solve,
 )
 from spaceflight.optimize.ocp.boundary import circular_orbit, inertial_state
+from spaceflight.simulate.launcher_reference import simplify
 from spaceflight.simulate.point_mass import run_point_mass_case
 from spaceflight.simulate.point_mass_build import build_system
 from spaceflight.simulate.point_mass_models import build_model
@@ -73,6 +72,10 @@ __all__ = [
     "REFERENCE_CASE",
     "START_TIME",
     "AscentSetup",
+    "milestones",
+    "programme",
+    "target_inclination",
+    "trajectory",
     "ascent_problem",
     "reference_guess",
     "solve_ascent",
@@ -132,13 +135,23 @@ def _dynamics(case: Any, phase_name: str) -> PointMassDynamics:
     return PointMassDynamics(model, d.formulation, steering=d.steering, pad=d.pad)
 
 
-def setup() -> AscentSetup:
-    """Load the reference case, build its phases' dynamics and run it once."""
-    case = load_case(REFERENCE_CASE)
+def setup(case: Any) -> AscentSetup:
+    """Build the reference case's phases' dynamics and run it once.
+
+    Parameters
+    ----------
+    case : PointMassCase
+        :data:`REFERENCE_CASE`, validated (read by :func:`spaceflight.api.load_case`).
+
+    Raises
+    ------
+    RuntimeError
+        When the reference run fails.
+    """
     dynamics = {name: _dynamics(case, ref) for name, ref in PHASES}
     result = run_point_mass_case(case)
     if result.failure is not None:
-        raise RuntimeError(f"the reference case {REFERENCE_CASE!r} failed: {result.failure}")
+        raise RuntimeError(f"the reference case {case.name!r} failed: {result.failure}")
     return AscentSetup(case, dynamics, result.trajectory)
 
 
@@ -211,7 +224,8 @@ def ascent_problem(setup: AscentSetup, segments: int = 8, degree: int = 3) -> Pr
     radius = case_equatorial_radius(dyn["stage_3"]) + ALTITUDE
     orbit = circular_orbit(
         inertial_state(_STATES[:3], _STATES[3:6], 0.0, omega),
-        gravity.mu, case_equatorial_radius(dyn["stage_3"]), radius, key="orbit",
+        gravity.mu, case_equatorial_radius(dyn["stage_3"]), radius,
+        target_inclination(dyn["stage_3"].pad), key="orbit",
     )  # fmt: skip
     steering = {"pitch": (-math.pi, 0.2), "yaw": (-0.5, 0.5)}
     burn = steering | {"throttle": (1.0, 1.0)}
@@ -238,6 +252,19 @@ def ascent_problem(setup: AscentSetup, segments: int = 8, degree: int = 3) -> Pr
     return Problem(phases, objective, parameters, links, "scott_launcher_ascent")
 
 
+def target_inclination(pad: tuple[float, float, float]) -> float:
+    """Inclination [rad] of the orbit plane through the pad at the launch azimuth.
+
+    .. math:: \\cos i = \\cos\\varphi \\sin A
+
+    (spherical trigonometry of the ground track, Vallado 2013 eq. 6-19, with the pad's
+    latitude :math:`\\varphi` and the azimuth :math:`A` taken as the inertial one): the
+    seed's 28 deg from Alcantara gives 62.0 deg.
+    """
+    latitude, _, azimuth = pad
+    return math.acos(math.cos(latitude) * math.sin(azimuth))
+
+
 def case_equatorial_radius(dynamics: PointMassDynamics) -> float:
     """The equatorial radius [m] of the dynamics' spheroid (the orbit's altitude datum)."""
     return float(dynamics.model.shape.equatorial_radius)
@@ -254,13 +281,115 @@ def _drops(case: Any) -> dict[str, float]:
 
 
 def solve_ascent(
-    segments: int = 8, degree: int = 3, options: SolverOptions | None = None
+    case: Any, segments: int = 8, degree: int = 3, options: SolverOptions | None = None
 ) -> tuple[Problem, Solution]:
-    """Build, guess from the reference and solve the ascent (re-simulated by the engine)."""
-    s = setup()
+    """Build, guess from the reference run and solve the ascent (re-simulated by the engine).
+
+    Parameters
+    ----------
+    case : PointMassCase
+        The reference case (:data:`REFERENCE_CASE`), validated.
+    segments, degree : int
+        Radau collocation of each phase.
+    options : SolverOptions, optional
+        Default: tolerance 1e-7, 500 iterations, re-simulation on.
+    """
+    s = setup(case)
     problem = ascent_problem(s, segments, degree)
     opts = options or SolverOptions(tolerance=1e-7, constraint_tolerance=1e-7, max_iterations=500)
     return problem, solve(problem, reference_guess(s, 1.2), opts)
+
+
+def trajectory(problem: Problem, solution: Solution) -> Any:
+    """The optimum's trajectory columns (the dynamics' outputs) at its output points.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The point-mass trajectory columns (``time_s``, ``altitude_m``, ``mach``,
+        ``dynamic_pressure_Pa``, ``pitch_deg``, ``yaw_deg``, ...) and ``phase``.
+    """
+    import pandas as pd
+
+    frames = []
+    for ps in solution.phases:
+        dyn = problem.phase(ps.name).dynamics
+        p = dyn.parameters.nominal.copy()
+        for name, value in solution.parameters.items():
+            if name in dyn.parameters.names:
+                p[dyn.parameters.index(name)] = value
+        x = np.array([ps.states[n] for n in dyn.state.names])
+        u = np.array([ps.controls[n] for n in dyn.control.names])
+        y = dyn.outputs_function().map(ps.times.size)(ps.times.reshape(1, -1), x, u, p)
+        frame = pd.DataFrame(np.asarray(y).T, columns=dyn.output_names)
+        frames.append(frame.assign(phase=ps.name))
+    return pd.concat(frames, ignore_index=True)
+
+
+def programme(
+    solution: Solution, tolerance_deg: float = 0.01
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The optimum as a pitch and yaw programme for the 6-DoF: ``(times [s], pitch [rad],
+    yaw [rad])``.
+
+    The vertical rise (pitch and yaw 0 from lift-off to :data:`START_TIME`, the
+    reference's hold) and then the optimal controls at the solution's output points; at a
+    phase boundary the later phase's value (the step becomes a ramp over one output
+    interval, as :func:`~spaceflight.simulate.launcher_reference.reference_programme`
+    does), thinned to the polyline within ``tolerance_deg`` of every point
+    (:func:`~spaceflight.simulate.launcher_reference.simplify`).
+    """
+    t = [np.array([0.0])]
+    pitch, yaw = [np.array([0.0])], [np.array([0.0])]
+    for ps in solution.phases:
+        t.append(ps.times)
+        pitch.append(ps.controls["pitch"])
+        yaw.append(ps.controls["yaw"])
+    times, pitches, yaws = np.concatenate(t), np.concatenate(pitch), np.concatenate(yaw)
+    keep = np.append(np.diff(times) > 1e-9, True)  # equal times: the later value
+    times, pitches, yaws = times[keep], pitches[keep], yaws[keep]
+    nodes = simplify(times, np.degrees(np.column_stack([pitches, yaws])), tolerance_deg)
+    return times[nodes], pitches[nodes], yaws[nodes]
+
+
+def _inertial_speed(problem: Problem, solution: Solution) -> float:
+    ps = solution.phase("stage_3")
+    omega = problem.phase("stage_3").dynamics.model.rotation_rate
+    r = np.array([ps.states[n][-1] for n in _STATES[:3]])
+    v = np.array([ps.states[n][-1] for n in _STATES[3:6]])
+    return float(np.linalg.norm(v + np.cross([0.0, 0.0, omega], r)))
+
+
+def milestones(problem: Problem, solution: Solution) -> dict[str, Any]:
+    """MaxQ, each phase's end (time, altitude, speed, Mach, pitch) and the injection.
+
+    Figures at the transcription's output points (MaxQ: the largest sample).
+    """
+    tr = trajectory(problem, solution)
+    i = int(tr["dynamic_pressure_Pa"].idxmax())
+    out: dict[str, Any] = {
+        "max_q_Pa": float(tr["dynamic_pressure_Pa"][i]),
+        "max_q_time_s": float(tr["time_s"][i]),
+        "max_q_altitude_m": float(tr["altitude_m"][i]),
+        "max_q_mach": float(tr["mach"][i]),
+        "max_angle_of_attack_burns_1_2_deg": float(
+            tr[tr["phase"].isin(("stage_1", "stage_2"))]["angle_of_attack_deg"].abs().max()
+        ),
+        "max_abs_yaw_deg": float(tr["yaw_deg"].abs().max()),
+    }
+    for name, _ in PHASES:
+        end = tr[tr["phase"] == name].iloc[-1]
+        out[f"{name}_end"] = {
+            "time_s": float(end["time_s"]),
+            "altitude_m": float(end["altitude_m"]),
+            "velocity_mps": float(end["velocity_mps"]),
+            "flight_path_angle_deg": float(end["flight_path_angle_deg"]),
+            "pitch_deg": float(end["pitch_deg"]),
+        }
+    coast = tr[tr["phase"] == "coast"]
+    out["coast_peak_altitude_m"] = float(coast["altitude_m"].max())
+    out["injection_inertial_speed_mps"] = _inertial_speed(problem, solution)
+    return out
 
 
 def summary(problem: Problem, solution: Solution) -> dict[str, Any]:
@@ -283,23 +412,5 @@ def summary(problem: Problem, solution: Solution) -> dict[str, Any]:
         },
         "build_time_s": solution.build_time_s,
         "solve_time_s": solution.solve_time_s,
+        "milestones": milestones(problem, solution),
     }  # fmt: skip
-
-
-def main(argv: list[str] | None = None) -> int:
-    """Solve and print (or write) the summary as JSON."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--json", help="write the summary to this file")
-    parser.add_argument("--segments", type=int, default=8)
-    args = parser.parse_args(argv)
-    problem, solution = solve_ascent(args.segments)
-    text = json.dumps(summary(problem, solution), indent=2)
-    if args.json:
-        with open(args.json, "w", encoding="utf-8") as f:
-            f.write(text + "\n")
-    print(text)
-    return 0 if solution.success else 1
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,0 +1,102 @@
+"""The Scott launcher's optimised ascent (issue 8 item 6, seed 004): orbit and re-simulation.
+
+The optimum is the smallest specific impulse (one factor on every stage's stand-in 270 s)
+with which Table 1's masses and burn times reach the 300 km circular orbit in the plane
+of the 28 deg launch azimuth. Checked here: the final state is on that orbit (computed
+from the state, not from the NLP's rows), the engine's re-simulation of the optimal
+controls agrees, and the specific impulse lies where the rocket equation with ascent
+losses puts it (docs/validation/launcher-reference.md).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from spaceflight.api import load_case
+from spaceflight.dynamics.point_mass_model import PARAMETERS, propulsive_force
+from spaceflight.optimize.launcher_ascent import (
+    ALTITUDE,
+    REFERENCE_CASE,
+    REFERENCE_ISP,
+    milestones,
+    solve_ascent,
+    target_inclination,
+)
+from spaceflight.vehicle.thrust_curve import ThrustCurve
+
+G0 = 9.80665
+MU = 3.986004418e14  # WGS-84 [m^3/s^2]
+OMEGA = 7.292115e-5  # [rad/s]
+R_EQ = 6378137.0
+
+
+@pytest.fixture(scope="module")
+def ascent():
+    return solve_ascent(load_case(REFERENCE_CASE), segments=8)
+
+
+def test_specific_impulse_scale_keeps_the_mass_flow() -> None:
+    """``specific_impulse_scale`` multiplies the thrust at the same mass flow:
+    T / (g0 mdot) is the specific impulse times the factor, at any ambient pressure."""
+    engine = ThrustCurve(vacuum_thrust=5e5, vacuum_specific_impulse=270.0, nozzle_exit_area=0.5)
+
+    class _Model:
+        propulsion = engine
+
+    p = dict(zip(PARAMETERS.names, PARAMETERS.nominal, strict=True))
+    c = {"pressure": 0.0, "time": 1.0, "altitude": 1e5, "mach": 5.0, "density": 0.0}
+    t1, m1 = propulsive_force(_Model(), c, 1.0, p)
+    t2, m2 = propulsive_force(_Model(), c, 1.0, p | {"specific_impulse_scale": 1.2})
+    assert float(m2) == pytest.approx(float(m1), rel=1e-15)
+    assert float(t1) / (G0 * float(m1)) == pytest.approx(270.0, rel=1e-12)
+    assert float(t2) / (G0 * float(m2)) == pytest.approx(1.2 * 270.0, rel=1e-12)
+
+
+def test_the_optimum_reaches_the_orbit(ascent) -> None:
+    problem, solution = ascent
+    assert solution.success, solution.status
+    end = solution.phase("stage_3")
+    r = np.array([end.states[k][-1] for k in ("x_E", "y_E", "z_E")])
+    v_rel = np.array([end.states[k][-1] for k in ("vx_E", "vy_E", "vz_E")])
+    v = v_rel + np.cross([0.0, 0.0, OMEGA], r)  # inertial velocity (frame rotation only)
+    radius = np.linalg.norm(r)
+    assert radius - R_EQ == pytest.approx(ALTITUDE, abs=1.0)
+    assert abs(np.dot(r, v)) / radius < 0.05  # radial speed [m/s]
+    assert np.linalg.norm(v) == pytest.approx(math.sqrt(MU / radius), abs=0.05)
+    h = np.cross(r, v)
+    inclination = math.acos(h[2] / np.linalg.norm(h))
+    pad = problem.phase("stage_3").dynamics.pad
+    assert inclination == pytest.approx(target_inclination(pad), abs=1e-6)
+    assert math.degrees(target_inclination(pad)) == pytest.approx(62.0, abs=0.1)
+    # Table 1: the burns end with their propellant spent (1,100 kg with the fairing)
+    assert end.states["mass"][-1] == pytest.approx(1100.0, abs=0.01)
+
+
+def test_the_engine_flies_the_optimum(ascent) -> None:
+    """The engine's Dormand-Prince run of the optimal controls stays on the optimum:
+    within 100 m and 2 m/s over the 3,000 km, 457 s ascent (the collocation's
+    discretisation error at 8 segments of degree 3 per phase)."""
+    _, solution = ascent
+    resim = solution.resimulation
+    assert resim is not None and resim.failure is None
+    assert resim.max_position_error_m < 100.0
+    assert resim.max_velocity_error_mps < 2.0
+
+
+def test_the_specific_impulse_against_the_rocket_equation(ascent) -> None:
+    """Table 1's ideal velocity increment at the optimal specific impulse exceeds the
+    orbit's need (7.73 km/s inertial less the 0.22 km/s of the Earth's rotation at this
+    azimuth) by ascent losses of 1.2-1.8 km/s, the estimate of the validation document
+    (300-320 s)."""
+    problem, solution = ascent
+    isp = REFERENCE_ISP * solution.parameters["specific_impulse_scale"]
+    stages = ((30600.0, 15600.0), (14100.0, 4100.0), (3100.0, 1100.0))
+    ideal = isp * G0 * sum(math.log(m0 / mf) for m0, mf in stages)
+    need = math.sqrt(MU / (R_EQ + ALTITUDE)) - OMEGA * 6378137.0 * math.sin(math.radians(28))
+    assert 300.0 < isp < 320.0
+    assert 1.2e3 < ideal - need < 1.8e3
+    figures = milestones(problem, solution)
+    assert figures["max_angle_of_attack_burns_1_2_deg"] <= 5.0 + 1e-3
