@@ -39,20 +39,23 @@ def ascent():
 
 
 def test_specific_impulse_scale_keeps_the_mass_flow() -> None:
-    """``specific_impulse_scale`` multiplies the thrust at the same mass flow:
-    T / (g0 mdot) is the specific impulse times the factor, at any ambient pressure."""
+    """``specific_impulse_scale`` multiplies the vacuum specific impulse at the same mass
+    flow: T = mdot g0 k Isp_vac - p_a A_e, by hand, in vacuum and at sea level."""
     engine = ThrustCurve(vacuum_thrust=5e5, vacuum_specific_impulse=270.0, nozzle_exit_area=0.5)
 
     class _Model:
         propulsion = engine
 
     p = dict(zip(PARAMETERS.names, PARAMETERS.nominal, strict=True))
-    c = {"pressure": 0.0, "time": 1.0, "altitude": 1e5, "mach": 5.0, "density": 0.0}
-    t1, m1 = propulsive_force(_Model(), c, 1.0, p)
-    t2, m2 = propulsive_force(_Model(), c, 1.0, p | {"specific_impulse_scale": 1.2})
-    assert float(m2) == pytest.approx(float(m1), rel=1e-15)
-    assert float(t1) / (G0 * float(m1)) == pytest.approx(270.0, rel=1e-12)
-    assert float(t2) / (G0 * float(m2)) == pytest.approx(1.2 * 270.0, rel=1e-12)
+    mdot = 5e5 / (G0 * 270.0)
+    for pressure in (0.0, 101325.0):
+        c = {"pressure": pressure, "time": 1.0, "altitude": 0.0, "mach": 0.5, "density": 1.2}
+        t1, m1 = propulsive_force(_Model(), c, 1.0, p)
+        t2, m2 = propulsive_force(_Model(), c, 1.0, p | {"specific_impulse_scale": 1.2})
+        assert float(m1) == pytest.approx(mdot, rel=1e-14)
+        assert float(m2) == pytest.approx(mdot, rel=1e-14)
+        assert float(t1) == pytest.approx(5e5 - 0.5 * pressure, rel=1e-14)
+        assert float(t2) == pytest.approx(mdot * G0 * 1.2 * 270.0 - 0.5 * pressure, rel=1e-14)
 
 
 def test_the_optimum_reaches_the_orbit(ascent) -> None:

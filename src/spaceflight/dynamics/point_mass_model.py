@@ -9,7 +9,9 @@ atmosphere, aerodynamics and heating (DESIGN.md principle 1).
 Model parameters enter by name (:data:`PARAMETERS`): multiplicative factors on density,
 lift and drag coefficients and thrust, the ignition time of the phase's propulsion, and
 the force scale of a vehicle scaled in size (reference area and engines together, the
-SSTO study's sizing parameter; seed 003, sec. IV.I).
+SSTO study's sizing parameter; seed 003, sec. IV.I), and a factor on the vacuum specific
+impulse at unchanged propellant flow (``specific_impulse_scale``: which specific impulse
+reaches an orbit, issue 8 item 6).
 """
 
 from __future__ import annotations
@@ -197,11 +199,19 @@ def propulsive_force(
     from the ``ignition_time`` parameter, and given the altitude, Mach number and
     density (an air-breathing engine's inputs); both thrust and mass flow are multiplied
     by ``thrust_scale`` (a dispersion of the propellant flow at constant specific
-    impulse) and by ``force_scale`` (engines scaled with the vehicle, seed 003). The
-    thrust alone is multiplied by ``specific_impulse_scale`` :math:`k_I`: at the same
-    mass flow :math:`\\dot m`, :math:`T = k_I I_{sp} g_0 \\dot m` scales every specific
-    impulse (vacuum and at the ambient pressure, Sutton & Biblarz 2017 eq. 2-5) by
-    :math:`k_I`, the exhaust speed with it.
+    impulse) and by ``force_scale`` (engines scaled with the vehicle, seed 003).
+
+    ``specific_impulse_scale`` :math:`k_I` multiplies the vacuum specific impulse at
+    unchanged mass flow. With the thrust equation :math:`T = \\dot m g_0 I_{sp,vac} -
+    p_a A_e` (Sutton & Biblarz, *Rocket Propulsion Elements*, 9th ed., 2017, sec. 2.3;
+    :func:`spaceflight.vehicle.propulsion.thrust_equation`), :math:`I_{sp,vac} \\to k_I
+    I_{sp,vac}` gives
+
+    .. math:: T' = T + (k_I - 1)\\,T_{vac}, \\qquad T_{vac} = T(p_a = 0)
+
+    (the engine evaluated in vacuum, burn window included; an engine without a pressure
+    term, as the air-breathing law, has :math:`T_{vac} = T` and its thrust scales by
+    :math:`k_I`).
     """
     if model.propulsion is None:
         return 0.0, 0.0
@@ -213,8 +223,17 @@ def propulsive_force(
         mach=conditions["mach"],
         density=conditions["density"],
     )
+    vacuum_thrust, _ = model.propulsion.expressions(
+        throttle,
+        0.0,
+        time=conditions["time"] - parameters["ignition_time"],
+        altitude=conditions["altitude"],
+        mach=conditions["mach"],
+        density=conditions["density"],
+    )
+    thrust = thrust + (parameters["specific_impulse_scale"] - 1.0) * vacuum_thrust
     k = parameters["thrust_scale"] * parameters["force_scale"]
-    return k * parameters["specific_impulse_scale"] * thrust, k * mass_flow
+    return k * thrust, k * mass_flow
 
 
 def body_load_factors(
