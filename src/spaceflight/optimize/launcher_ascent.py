@@ -257,9 +257,9 @@ def target_inclination(pad: tuple[float, float, float]) -> float:
 
     .. math:: \\cos i = \\cos\\varphi \\sin A
 
-    (spherical trigonometry of the ground track, Vallado 2013 eq. 6-19, with the pad's
-    latitude :math:`\\varphi` and the azimuth :math:`A` taken as the inertial one): the
-    seed's 28 deg from Alcantara gives 62.0 deg.
+    (Napier's rule on the right spherical triangle of the ground track, the equator and
+    the pad's meridian, with the pad's geodetic latitude :math:`\\varphi` and the azimuth
+    :math:`A` taken as the inertial one): the seed's 28 deg from Alcantara gives 62.0 deg.
     """
     latitude, _, azimuth = pad
     return math.acos(math.cos(latitude) * math.sin(azimuth))
@@ -383,6 +383,7 @@ def milestones(problem: Problem, solution: Solution) -> dict[str, Any]:
             "time_s": float(end["time_s"]),
             "altitude_m": float(end["altitude_m"]),
             "velocity_mps": float(end["velocity_mps"]),
+            "mach": float(end["mach"]),
             "flight_path_angle_deg": float(end["flight_path_angle_deg"]),
             "pitch_deg": float(end["pitch_deg"]),
         }
