@@ -10,7 +10,9 @@ losses puts it (docs/validation/launcher-reference.md).
 
 from __future__ import annotations
 
+import importlib.util
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -22,11 +24,13 @@ from spaceflight.optimize.launcher_ascent import (
     REFERENCE_CASE,
     REFERENCE_ISP,
     milestones,
+    programme,
     solve_ascent,
     target_inclination,
 )
 from spaceflight.vehicle.thrust_curve import ThrustCurve
 
+ROOT = Path(__file__).resolve().parents[1]
 G0 = 9.80665
 MU = 3.986004418e14  # WGS-84 [m^3/s^2]
 OMEGA = 7.292115e-5  # [rad/s]
@@ -103,3 +107,38 @@ def test_the_specific_impulse_against_the_rocket_equation(ascent) -> None:
     assert 1.2e3 < ideal - need < 1.8e3
     figures = milestones(problem, solution)
     assert figures["max_angle_of_attack_burns_1_2_deg"] <= 5.0 + 1e-3
+
+
+def test_the_programme_follows_the_optimal_controls(ascent) -> None:
+    """The 6-DoF programme: vertical from lift-off, then the optimum's pitch and yaw, a
+    polyline within 0.01 deg of every output point inside the phases."""
+    _, solution = ascent
+    times, pitch, yaw = programme(solution, tolerance_deg=0.01)
+    assert times[0] == 0.0 and pitch[0] == 0.0 and yaw[0] == 0.0
+    assert np.all(np.diff(times) > 0.0)
+    for ps in solution.phases:
+        inner = slice(1, -1)  # a boundary's step is a ramp over one output interval
+        for values, line in ((ps.controls["pitch"], pitch), (ps.controls["yaw"], yaw)):
+            error = np.interp(ps.times[inner], times, line) - values[inner]
+            assert np.max(np.abs(np.degrees(error))) < 0.01 + 1e-9
+
+
+@pytest.mark.slow
+def test_the_six_dof_flies_the_optimum_into_orbit(ascent, tmp_path) -> None:
+    """``tools/launcher_ascent.py --six-dof``: the 6-DoF case on the optimum's programme,
+    with the optimal specific impulse, injects into a closed orbit whose perigee is the
+    target's 300 km (open loop: no guidance trims the injection)."""
+    spec = importlib.util.spec_from_file_location(
+        "ascent_tool", ROOT / "tools" / "launcher_ascent.py"
+    )
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    from spaceflight.api import run
+
+    _, solution = ascent
+    result = run(str(tool.six_dof_case(solution, tmp_path)))
+    assert result.failure is None
+    orbit = result.summary["orbit"]
+    assert orbit["perigee_altitude_m"] == pytest.approx(ALTITUDE, abs=5e3)
+    assert orbit["eccentricity"] < 0.01
+    assert orbit["inclination_deg"] == pytest.approx(62.0, abs=0.1)
