@@ -23,11 +23,10 @@ from spaceflight.optimize.launcher_ascent import (
     ALTITUDE,
     REFERENCE_CASE,
     REFERENCE_ISP,
-    milestones,
-    programme,
     solve_ascent,
     target_inclination,
 )
+from spaceflight.optimize.launcher_ascent_report import milestones, programme
 from spaceflight.vehicle.thrust_curve import ThrustCurve
 
 ROOT = Path(__file__).resolve().parents[1]

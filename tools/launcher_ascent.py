@@ -25,12 +25,8 @@ from typing import Any
 
 from spaceflight.api import load_case, run
 from spaceflight.io.casefile import read_case, write_case
-from spaceflight.optimize.launcher_ascent import (
-    REFERENCE_CASE,
-    programme,
-    solve_ascent,
-    summary,
-)
+from spaceflight.optimize.launcher_ascent import REFERENCE_CASE, solve_ascent
+from spaceflight.optimize.launcher_ascent_report import programme, summary
 
 SIX_DOF_CASE = "scott-launcher-6dof"
 

@@ -32,6 +32,7 @@ specific impulse, the same on every stage, with which Table 1 reaches the orbit.
 The angle of attack is bounded in the two atmospheric burns (:data:`MAX_ANGLE_OF_ATTACK`,
 a stand-in of the load limit a launcher's trajectory design holds; the seed gives none).
 
+Its figures and the 6-DoF programme: :mod:`spaceflight.optimize.launcher_ascent_report`.
 Run ``python tools/launcher_ascent.py [--json PATH]`` (it reads the reference case
 file and calls :func:`solve_ascent`).
 """
@@ -61,7 +62,6 @@ from spaceflight.optimize.ocp import (
     solve,
 )
 from spaceflight.optimize.ocp.boundary import circular_orbit, inertial_state
-from spaceflight.simulate.launcher_reference import simplify
 from spaceflight.simulate.point_mass import run_point_mass_case
 from spaceflight.simulate.point_mass_build import build_system
 from spaceflight.simulate.point_mass_models import build_model
@@ -69,16 +69,17 @@ from spaceflight.simulate.point_mass_models import build_model
 __all__ = [
     "ALTITUDE",
     "MAX_ANGLE_OF_ATTACK",
+    "PHASES",
     "REFERENCE_CASE",
+    "REFERENCE_ISP",
+    "STATES",
     "START_TIME",
     "AscentSetup",
-    "milestones",
-    "programme",
-    "target_inclination",
-    "trajectory",
     "ascent_problem",
     "reference_guess",
+    "setup",
     "solve_ascent",
+    "target_inclination",
 ]
 
 #: the 3-DoF reference case whose vehicle is flown
@@ -92,7 +93,8 @@ START_TIME = 4.0
 MAX_ANGLE_OF_ATTACK = math.radians(5.0)
 #: the vacuum specific impulse of every stand-in motor of the reference case [s]
 REFERENCE_ISP = 270.0
-_STATES = ("x_E", "y_E", "z_E", "vx_E", "vy_E", "vz_E", "mass")
+#: the Cartesian point-mass state, Earth-fixed
+STATES = ("x_E", "y_E", "z_E", "vx_E", "vy_E", "vz_E", "mass")
 _SCALES = {
     "x_E": 1e5, "y_E": 1e5, "z_E": 1e5, "vx_E": 1e3, "vy_E": 1e3, "vz_E": 1e3, "mass": 1e4,
     "pitch": 1.0, "yaw": 0.1, "throttle": 1.0,
@@ -165,7 +167,7 @@ def _earth_fixed(rows: Any) -> dict[str, np.ndarray]:
     pairs = [spherical_to_earth_fixed(*row) for row in values]
     r = np.array([np.asarray(p[0], dtype=float).ravel() for p in pairs]).T
     v = np.array([np.asarray(p[1], dtype=float).ravel() for p in pairs]).T
-    names = dict(zip(_STATES[:3], r, strict=True)) | dict(zip(_STATES[3:6], v, strict=True))
+    names = dict(zip(STATES[:3], r, strict=True)) | dict(zip(STATES[3:6], v, strict=True))
     return names | {"mass": rows["mass_kg"].to_numpy(dtype=float)}
 
 
@@ -221,10 +223,10 @@ def ascent_problem(setup: AscentSetup, segments: int = 8, degree: int = 3) -> Pr
     stage1_end = _burn_time(case, "stage-1")
     gravity = dyn["stage_3"].model.gravity
     omega = dyn["stage_3"].model.rotation_rate
-    radius = case_equatorial_radius(dyn["stage_3"]) + ALTITUDE
+    radius = _equatorial_radius(dyn["stage_3"]) + ALTITUDE
     orbit = circular_orbit(
-        inertial_state(_STATES[:3], _STATES[3:6], 0.0, omega),
-        gravity.mu, case_equatorial_radius(dyn["stage_3"]), radius,
+        inertial_state(STATES[:3], STATES[3:6], 0.0, omega),
+        gravity.mu, _equatorial_radius(dyn["stage_3"]), radius,
         target_inclination(dyn["stage_3"].pad), key="orbit",
     )  # fmt: skip
     steering = {"pitch": (-math.pi, 0.2), "yaw": (-0.5, 0.5)}
@@ -265,7 +267,7 @@ def target_inclination(pad: tuple[float, float, float]) -> float:
     return math.acos(math.cos(latitude) * math.sin(azimuth))
 
 
-def case_equatorial_radius(dynamics: PointMassDynamics) -> float:
+def _equatorial_radius(dynamics: PointMassDynamics) -> float:
     """The equatorial radius [m] of the dynamics' spheroid (the orbit's altitude datum)."""
     return float(dynamics.model.shape.equatorial_radius)
 
@@ -298,120 +300,3 @@ def solve_ascent(
     problem = ascent_problem(s, segments, degree)
     opts = options or SolverOptions(tolerance=1e-7, constraint_tolerance=1e-7, max_iterations=500)
     return problem, solve(problem, reference_guess(s, 1.2), opts)
-
-
-def trajectory(problem: Problem, solution: Solution) -> Any:
-    """The optimum's trajectory columns (the dynamics' outputs) at its output points.
-
-    Returns
-    -------
-    pandas.DataFrame
-        The point-mass trajectory columns (``time_s``, ``altitude_m``, ``mach``,
-        ``dynamic_pressure_Pa``, ``pitch_deg``, ``yaw_deg``, ...) and ``phase``.
-    """
-    import pandas as pd
-
-    frames = []
-    for ps in solution.phases:
-        dyn = problem.phase(ps.name).dynamics
-        p = dyn.parameters.nominal.copy()
-        for name, value in solution.parameters.items():
-            if name in dyn.parameters.names:
-                p[dyn.parameters.index(name)] = value
-        x = np.array([ps.states[n] for n in dyn.state.names])
-        u = np.array([ps.controls[n] for n in dyn.control.names])
-        y = dyn.outputs_function().map(ps.times.size)(ps.times.reshape(1, -1), x, u, p)
-        frame = pd.DataFrame(np.asarray(y).T, columns=dyn.output_names)
-        frames.append(frame.assign(phase=ps.name))
-    return pd.concat(frames, ignore_index=True)
-
-
-def programme(
-    solution: Solution, tolerance_deg: float = 0.01
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The optimum as a pitch and yaw programme for the 6-DoF: ``(times [s], pitch [rad],
-    yaw [rad])``.
-
-    The vertical rise (pitch and yaw 0 from lift-off to :data:`START_TIME`, the
-    reference's hold) and then the optimal controls at the solution's output points; at a
-    phase boundary the later phase's value (the step becomes a ramp over one output
-    interval, as :func:`~spaceflight.simulate.launcher_reference.reference_programme`
-    does), thinned to the polyline within ``tolerance_deg`` of every point
-    (:func:`~spaceflight.simulate.launcher_reference.simplify`).
-    """
-    t = [np.array([0.0])]
-    pitch, yaw = [np.array([0.0])], [np.array([0.0])]
-    for ps in solution.phases:
-        t.append(ps.times)
-        pitch.append(ps.controls["pitch"])
-        yaw.append(ps.controls["yaw"])
-    times, pitches, yaws = np.concatenate(t), np.concatenate(pitch), np.concatenate(yaw)
-    keep = np.append(np.diff(times) > 1e-9, True)  # equal times: the later value
-    times, pitches, yaws = times[keep], pitches[keep], yaws[keep]
-    nodes = simplify(times, np.degrees(np.column_stack([pitches, yaws])), tolerance_deg)
-    return times[nodes], pitches[nodes], yaws[nodes]
-
-
-def _inertial_speed(problem: Problem, solution: Solution) -> float:
-    ps = solution.phase("stage_3")
-    omega = problem.phase("stage_3").dynamics.model.rotation_rate
-    r = np.array([ps.states[n][-1] for n in _STATES[:3]])
-    v = np.array([ps.states[n][-1] for n in _STATES[3:6]])
-    return float(np.linalg.norm(v + np.cross([0.0, 0.0, omega], r)))
-
-
-def milestones(problem: Problem, solution: Solution) -> dict[str, Any]:
-    """MaxQ, each phase's end (time, altitude, speed, Mach, pitch) and the injection.
-
-    Figures at the transcription's output points (MaxQ: the largest sample).
-    """
-    tr = trajectory(problem, solution)
-    i = int(tr["dynamic_pressure_Pa"].idxmax())
-    out: dict[str, Any] = {
-        "max_q_Pa": float(tr["dynamic_pressure_Pa"][i]),
-        "max_q_time_s": float(tr["time_s"][i]),
-        "max_q_altitude_m": float(tr["altitude_m"][i]),
-        "max_q_mach": float(tr["mach"][i]),
-        "max_angle_of_attack_burns_1_2_deg": float(
-            tr[tr["phase"].isin(("stage_1", "stage_2"))]["angle_of_attack_deg"].abs().max()
-        ),
-        "max_abs_yaw_deg": float(tr["yaw_deg"].abs().max()),
-    }
-    for name, _ in PHASES:
-        end = tr[tr["phase"] == name].iloc[-1]
-        out[f"{name}_end"] = {
-            "time_s": float(end["time_s"]),
-            "altitude_m": float(end["altitude_m"]),
-            "velocity_mps": float(end["velocity_mps"]),
-            "mach": float(end["mach"]),
-            "flight_path_angle_deg": float(end["flight_path_angle_deg"]),
-            "pitch_deg": float(end["pitch_deg"]),
-        }
-    coast = tr[tr["phase"] == "coast"]
-    out["coast_peak_altitude_m"] = float(coast["altitude_m"].max())
-    out["injection_inertial_speed_mps"] = _inertial_speed(problem, solution)
-    return out
-
-
-def summary(problem: Problem, solution: Solution) -> dict[str, Any]:
-    """The optimum's figures: the specific impulse, the phases' ends, the mismatch."""
-    k = solution.parameters["specific_impulse_scale"]
-    resim = solution.resimulation
-    return {
-        "status": solution.status,
-        "success": solution.success,
-        "iterations": solution.iterations,
-        "specific_impulse_scale": k,
-        "specific_impulse_s": REFERENCE_ISP * k,
-        "coast_duration_s": solution.phase("coast").end_time - solution.phase("coast").start_time,
-        "injection_time_s": solution.phase("stage_3").end_time,
-        "max_violation": solution.max_violation,
-        "resimulation": None if resim is None else {
-            "failure": resim.failure,
-            "max_position_error_m": resim.max_position_error_m,
-            "max_velocity_error_mps": resim.max_velocity_error_mps,
-        },
-        "build_time_s": solution.build_time_s,
-        "solve_time_s": solution.solve_time_s,
-        "milestones": milestones(problem, solution),
-    }  # fmt: skip
