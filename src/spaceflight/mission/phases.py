@@ -15,7 +15,15 @@ named signal, with an action:
     the phase ends, the state ``jump`` is applied and phase ``target`` begins; with
     ``spawn``, a child body (a jettisoned stage) starts from the same state with the
     dropped mass and flies phase ``spawn.phase`` (and the phases it goes to) on its own
-    to its own end.
+    to its own end. ``spawn`` is one table or a list of them (a stage and its fairing
+    released together); each spawned body may take its own ``jump`` (a de-orbit impulse).
+    A ``stop`` event may spawn bodies too (the vehicle ends where it releases its last
+    pieces, each then flown on its own).
+
+A jump is a mass change (``drop_mass`` or ``mass``), named states set (``set``) and an
+impulsive velocity change (``delta_v`` along ``direction``, ``retrograde`` or
+``prograde``: against or along the velocity the state carries), applied by
+:func:`spaceflight.simulate.phased.apply_jump` for every kind of flight with a velocity.
 
 Example::
 
@@ -29,14 +37,25 @@ Example::
     target = "stage-2"
     jump = { drop_mass = "120 kg" }
     spawn = { name = "stage-1", phase = "spent-stage-1" }
+
+and a payload separation after which the spent stage is de-orbited::
+
+    [[phases.events]]
+    name = "injection"
+    burnout = true
+    spawn = [
+      { name = "payload", phase = "payload", mass = "450 kg" },
+      { name = "stage-3", phase = "spent-stage-3", mass = "650 kg",
+        jump = { delta_v = "2.44 km/s", direction = "retrograde" } },
+    ]
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from spaceflight.mission.quantity import (
     Angle,
@@ -104,12 +123,17 @@ ATTITUDE_TRIGGERS: frozenset[str] = frozenset(
 
 
 class JumpSpec(CaseModel):
-    """State jump applied by a ``goto`` event: drop a mass, or set the mass, and set named
-    states.
+    """State jump applied by a ``goto`` event (or to a spawned body): drop a mass, or set
+    the mass, set named states, and change the velocity impulsively.
 
     ``set`` maps state names to values in the state's SI unit (``set = { pid_integral_x =
     0.0, pid_integral_y = 0.0, pid_integral_z = 0.0 }`` resets a PID's integral); the names are
-    checked against the phase's dynamics before the flight starts.
+    checked against the phase's dynamics before the flight starts. ``delta_v`` (a speed
+    > 0, ``"2.44 km/s"``) with ``direction`` ``retrograde`` (against the velocity the
+    state carries) or ``prograde`` (along it) is an impulsive burn: the position and the
+    attitude are unchanged, the velocity changes by ``delta_v`` along the unit velocity
+    (:func:`spaceflight.simulate.phased.apply_jump`); the propellant it would burn is not
+    modelled (an impulse, as in the launcher study's de-orbit, seed 004).
     """
 
     drop_mass: Annotated[Mass, Field(gt=0.0)] | None = None
@@ -117,24 +141,34 @@ class JumpSpec(CaseModel):
     set: dict[Annotated[str, Field(min_length=1, max_length=64)], float] = Field(
         default_factory=dict
     )
+    delta_v: Annotated[Speed, Field(gt=0.0, allow_inf_nan=False)] | None = None
+    direction: Literal["retrograde", "prograde"] | None = None
 
     @model_validator(mode="after")
     def _one(self) -> JumpSpec:
         if self.drop_mass is not None and self.mass is not None:
             raise ValueError("give drop_mass or mass, not both")
+        if (self.delta_v is None) != (self.direction is None):
+            raise FieldError(
+                "direction" if self.direction is None else "delta_v",
+                "an impulse needs both delta_v (a speed > 0, e.g. \"2.44 km/s\") and "
+                "direction ('retrograde' or 'prograde')",
+            )
         return self
 
 
 class SpawnSpec(CaseModel):
-    """A child body started by a ``goto`` event (a jettisoned stage).
+    """A child body started by a ``goto`` or ``stop`` event (a jettisoned stage).
 
-    It starts from the event's state with ``mass`` (default: the jump's ``drop_mass``)
-    and flies ``phase`` and the phases that phase goes to, until its own end event.
+    It starts from the event's state with ``mass`` (default: the jump's ``drop_mass``),
+    then its own ``jump`` (a de-orbit impulse, say: :class:`JumpSpec`), and flies
+    ``phase`` and the phases that phase goes to, until its own end event.
     """
 
     name: PhaseName
     phase: PhaseName
     mass: Annotated[Mass, Field(gt=0.0)] | None = None
+    jump: JumpSpec | None = None
 
 
 class PhaseEventSpec(CaseModel):
@@ -169,7 +203,27 @@ class PhaseEventSpec(CaseModel):
     target: PhaseName | None = None
     message: str = ""
     jump: JumpSpec | None = None
-    spawn: SpawnSpec | None = None
+    spawn: tuple[SpawnSpec, ...] | None = None
+
+    @field_validator("spawn", mode="before")
+    @classmethod
+    def _spawn_list(cls, value: Any) -> Any:
+        """One spawned body's table, or a list of them: always a tuple (or None)."""
+        return (value,) if isinstance(value, dict | SpawnSpec) else value
+
+    def spawned(self) -> tuple[SpawnSpec, ...]:
+        """The bodies this event spawns (empty: none)."""
+        return self.spawn or ()
+
+    def spawn_mass(self, spawn: SpawnSpec) -> float | None:
+        """A spawned body's mass [kg]: its ``mass``, else the jump's ``drop_mass``."""
+        if spawn.mass is not None:
+            return spawn.mass
+        return self.jump.drop_mass if self.jump is not None else None
+
+    def spawn_key(self, k: int) -> str:
+        """Key of spawned body ``k`` under the event (``spawn`` or ``spawn[k]``)."""
+        return "spawn" if len(self.spawned()) == 1 else f"spawn[{k}]"
 
     def trigger(self) -> tuple[str, float | None]:
         """``(signal or "burnout"/"apogee", threshold in SI or None)``."""
@@ -214,18 +268,33 @@ class PhaseEventSpec(CaseModel):
             )
         if self.action == "goto" and self.target is None:
             raise ValueError(f"event {self.name!r}: action 'goto' needs a target phase")
-        if self.action != "goto" and (self.target or self.jump or self.spawn):
+        if self.action != "goto" and (self.target or self.jump):
             raise ValueError(
-                f"event {self.name!r}: target, jump and spawn apply to action 'goto' only"
+                f"event {self.name!r}: target and jump apply to action 'goto' only"
             )
-        if (
-            self.spawn is not None
-            and self.spawn.mass is None
-            and (self.jump is None or self.jump.drop_mass is None)
-        ):
-            raise ValueError(
-                f"event {self.name!r}: a spawned body needs spawn.mass or jump.drop_mass"
-            )
+        if self.action not in ("goto", "stop") and self.spawn:
+            raise ValueError(f"event {self.name!r}: spawn applies to actions 'goto' and 'stop'")
+        spawned = self.spawned()
+        if self.spawn is not None and not spawned:
+            raise FieldError("spawn", "give one spawned body or a list of at least one")
+        single = len(spawned) == 1 and self.jump is not None and self.jump.drop_mass is not None
+        if not single:
+            for k, body in enumerate(spawned):
+                if body.mass is None:
+                    raise FieldError(
+                        f"{self.spawn_key(k)}.mass",
+                        "required: a spawned body's mass (only a single spawned body of a "
+                        "goto with jump.drop_mass takes the dropped mass)",
+                    )
+        drop = self.jump.drop_mass if self.jump is not None else None
+        if len(spawned) > 1 and drop is not None:
+            total = sum(float(b.mass or 0.0) for b in spawned)
+            if total > drop * (1.0 + 1e-12):
+                raise FieldError(
+                    "spawn",
+                    f"the spawned bodies weigh {total:g} kg together, more than the "
+                    f"{drop:g} kg the jump drops",
+                )
         return self
 
 
@@ -243,7 +312,7 @@ def check_phase_links(
 ) -> None:
     """What every kind's ``[[phases]]`` must satisfy.
 
-    Phase names are unique; each ``goto`` target and ``spawn.phase`` names a declared
+    Phase names are unique; each ``goto`` target and every ``spawn.phase`` names a declared
     phase; event names are unique within a phase; spawned bodies have distinct names;
     every trigger is one ``kind`` can watch.
 
@@ -268,8 +337,8 @@ def check_phase_links(
     for i, (_, events) in enumerate(phases):
         for j, ev in enumerate(events):
             links = [("target", ev.target)]
-            if ev.spawn is not None:
-                links.append(("spawn.phase", ev.spawn.phase))
+            for k, body in enumerate(ev.spawned()):
+                links.append((f"{ev.spawn_key(k)}.phase", body.phase))
             for key, target in links:
                 if target is not None and target not in names:
                     raise ValueError(
@@ -288,7 +357,7 @@ def check_phase_links(
         repeated = sorted({n for n in event_names if event_names.count(n) > 1})
         if repeated:
             raise ValueError(f"phases[{i}].events: event names repeated: {repeated}")
-    spawns = [e.spawn.name for _, events in phases for e in events if e.spawn is not None]
+    spawns = [b.name for _, events in phases for e in events for b in e.spawned()]
     repeated = sorted({n for n in spawns if spawns.count(n) > 1})
     if repeated:
         raise ValueError(f"spawned bodies need distinct names; repeated: {repeated}")

@@ -34,7 +34,7 @@ import numpy as np
 from spaceflight.dynamics.layout import Layout, Variable
 from spaceflight.mission.attitude import AttitudeCase
 from spaceflight.mission.attitude_phases import AttitudePhaseSpec
-from spaceflight.mission.phases import PhaseEventSpec
+from spaceflight.mission.phases import PhaseEventSpec, SpawnSpec
 from spaceflight.simulate.attitude_build import AttitudeBuild, build_attitude
 from spaceflight.simulate.attitude_integrators import simulation_settings
 from spaceflight.simulate.closed_loop import ClosedLoop
@@ -149,7 +149,9 @@ class AttitudePhaseSystem:
         """None: an attitude state enters any phase."""
         return []
 
-    def spawn_state(self, event: PhaseEventSpec, x_event: np.ndarray) -> np.ndarray:
+    def spawn_state(
+        self, event: PhaseEventSpec, spawn: SpawnSpec, x_event: np.ndarray
+    ) -> np.ndarray:
         """Attitude missions spawn no bodies (refused when the case is validated)."""
         raise NotImplementedError("attitude missions do not spawn bodies")
 

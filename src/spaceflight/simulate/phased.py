@@ -16,8 +16,11 @@ new kind of flight is one more, with no second loop.
 
 State jumps (:class:`~spaceflight.mission.phases.JumpSpec`) act on the state by name:
 ``drop_mass`` and ``mass`` on the state ``mass``, ``set`` on any named state (a
-controller's integral reset to zero, say). A jump naming a state the phase's dynamics do
-not have is a case error at the jump's key, found before the flight starts.
+controller's integral reset to zero, say), ``delta_v`` on the velocity (the Cartesian
+``vx_F, vy_F, vz_F`` of a frame F, or the spherical ``speed``, ``flight_path_angle``,
+``heading``). A jump naming a state the phase's dynamics do not have is a case error at
+the jump's key, found before the flight starts. A spawned body's own jump (a de-orbit
+impulse) is applied, the same way, to its state in its first phase.
 """
 
 from __future__ import annotations
@@ -30,7 +33,7 @@ import numpy as np
 import pandas as pd
 
 from spaceflight.dynamics.layout import Layout
-from spaceflight.mission.phases import JumpSpec, PhaseEventSpec
+from spaceflight.mission.phases import JumpSpec, PhaseEventSpec, SpawnSpec
 from spaceflight.mission.quantity import FieldError
 from spaceflight.simulate.closed_loop import ClosedLoop
 from spaceflight.simulate.engine import (
@@ -51,12 +54,14 @@ __all__ = [
     "PhaseSystem",
     "PhasedMission",
     "Spawn",
+    "apply_impulse",
     "apply_jump",
     "check_jumps",
     "fly",
     "finite_or_none",
     "fly_phase",
     "phase_summaries",
+    "velocity_states",
 ]
 
 #: a mission longer than this many phase changes is reported as a loop
@@ -114,8 +119,11 @@ class PhaseSystem(Protocol):
         flown); ``first`` is True for the mission's first phase."""
         ...
 
-    def spawn_state(self, event: PhaseEventSpec, x_event: np.ndarray) -> np.ndarray:
-        """The state a body spawned by ``event`` starts with."""
+    def spawn_state(
+        self, event: PhaseEventSpec, spawn: SpawnSpec, x_event: np.ndarray
+    ) -> np.ndarray:
+        """The state the body ``spawn`` of ``event`` starts with (in the layout of its
+        first phase, ``spawn.phase``), before its own jump."""
         ...
 
 
@@ -217,12 +225,18 @@ def carry_state(before: Layout, x: np.ndarray, after: Layout) -> np.ndarray:
 def apply_jump(
     jump: JumpSpec | None, state: Layout, x: np.ndarray, t: float, key: str
 ) -> np.ndarray:
-    """The state after a ``goto`` event's jump, applied by state name.
+    """The state after a jump (a ``goto`` event's, or a spawned body's), by state name.
 
     .. math::
 
         m^+ = m^- - \\Delta m \\;(\\texttt{drop\\_mass}), \\quad m^+ = m_{set}
-        \\;(\\texttt{mass}), \\quad x_i^+ = v_i \\;(\\texttt{set} = \\{x_i = v_i\\})
+        \\;(\\texttt{mass}), \\quad x_i^+ = v_i \\;(\\texttt{set} = \\{x_i = v_i\\}),
+        \\quad \\mathbf v^+ = \\mathbf v^- \\pm \\Delta v\\,
+        \\frac{\\mathbf v^-}{|\\mathbf v^-|} \\;(\\texttt{delta\\_v})
+
+    The impulse is applied last, ``+`` prograde and ``-`` retrograde, to the velocity
+    the state carries (:func:`apply_impulse`): position, attitude and rates unchanged
+    (an impulsive burn, Curtis 2014, Sec. 6.2).
 
     Parameters
     ----------
@@ -264,6 +278,98 @@ def apply_jump(
             out[k] = jump.mass
     for name, value in jump.set.items():
         out[_index(state, name, f"{key}.jump.set")] = value
+    if jump.delta_v is not None:
+        sign = 1.0 if jump.direction == "prograde" else -1.0
+        out = apply_impulse(state, out, sign * jump.delta_v, t, f"{key}.jump.delta_v")
+    return out
+
+
+#: the velocity states an impulse acts on: Cartesian in a frame, or spherical
+_CARTESIAN_FRAMES = ("E", "I")
+_SPHERICAL = ("speed", "flight_path_angle", "heading")
+
+
+def velocity_states(state: Layout, key: str) -> tuple[str, ...]:
+    """The names of the velocity the state carries: ``(vx_F, vy_F, vz_F)`` for the
+    Cartesian frame F (E or I), or the spherical ``(speed, flight_path_angle, heading)``.
+
+    Raises
+    ------
+    FieldError
+        At ``key`` when the state has no velocity (an attitude state).
+    """
+    for frame in _CARTESIAN_FRAMES:
+        names = tuple(f"v{a}_{frame}" for a in "xyz")
+        if all(n in state.names for n in names):
+            return names
+    if all(n in state.names for n in _SPHERICAL):
+        return _SPHERICAL
+    raise FieldError(
+        key,
+        "an impulse needs a velocity state (vx_E, vy_E, vz_E; vx_I ...; or speed, "
+        f"flight_path_angle, heading); the state has {', '.join(state.names)}",
+    )
+
+
+def apply_impulse(
+    state: Layout, x: np.ndarray, delta_v: float, t: float, key: str
+) -> np.ndarray:
+    """The state after an impulse ``delta_v`` [m/s] along the unit velocity (negative:
+    against it).
+
+    .. math::
+
+        \\mathbf v^+ = \\mathbf v^- + \\Delta v\\,\\hat{\\mathbf v}^-,
+        \\qquad |\\mathbf v^+| = \\bigl|\\,|\\mathbf v^-| + \\Delta v\\,\\bigr|
+
+    Cartesian states (``vx_F, vy_F, vz_F``): the vector sum in frame F (Earth-relative
+    for the Earth-fixed states, inertial for the inertial ones; the impulse is the same
+    vector in both, the frames differing by a position-dependent velocity only). A
+    spherical state keeps its direction: ``speed`` becomes :math:`|v + \\Delta v|`; where
+    a retrograde impulse exceeds the speed, the velocity reverses (flight-path angle
+    :math:`-\\gamma`, heading :math:`\\chi + \\pi`).
+
+    Parameters
+    ----------
+    state : Layout
+        The state layout (names, SI).
+    x : numpy.ndarray
+        State before the impulse, SI.
+    delta_v : float
+        Signed impulse along the velocity, [m/s] (negative: retrograde).
+    t : float
+        Time, [s] (for messages).
+    key : str
+        Key path of the impulse (``...jump.delta_v``).
+
+    Returns
+    -------
+    numpy.ndarray
+
+    Raises
+    ------
+    FieldError
+        The state has no velocity, or it is zero (no direction to burn along).
+    """
+    out = np.array(x, dtype=float, copy=True)
+    names = velocity_states(state, key)
+    if names == _SPHERICAL:
+        k_v, k_g, k_h = (state.index(n) for n in names)
+        speed = out[k_v]
+        if not speed > 0.0:
+            raise FieldError(key, f"at t = {t:.3f} s the speed is {speed:g} m/s: no direction")
+        after = speed + delta_v
+        if after < 0.0:
+            out[k_g] = -out[k_g]
+            out[k_h] = (out[k_h] + np.pi + np.pi) % (2.0 * np.pi) - np.pi
+        out[k_v] = abs(after)
+        return out
+    idx = [state.index(n) for n in names]
+    v = out[idx]
+    speed = float(np.linalg.norm(v))
+    if not speed > 0.0:
+        raise FieldError(key, f"at t = {t:.3f} s the velocity is zero: no direction to burn")
+    out[idx] = v + delta_v * v / speed
     return out
 
 
@@ -292,10 +398,22 @@ def check_jumps(mission: PhasedMission) -> None:
             if event.jump is None:
                 continue
             key = mission.event_key(name, event)
-            if event.jump.drop_mass is not None or event.jump.mass is not None:
-                _index(state, "mass", f"{key}.jump")
-            for s in event.jump.set:
-                _index(state, s, f"{key}.jump.set")
+            _check_jump(event.jump, state, f"{key}.jump")
+        for event in system.declared_events:
+            for k, spawn in enumerate(event.spawned()):
+                if spawn.jump is not None:
+                    key = f"{mission.event_key(name, event)}.{event.spawn_key(k)}.jump"
+                    _check_jump(spawn.jump, mission.build(spawn.phase).state, key)
+
+
+def _check_jump(jump: JumpSpec, state: Layout, key: str) -> None:
+    """The names a jump acts on exist in ``state`` (FieldError at ``key``...)."""
+    if jump.drop_mass is not None or jump.mass is not None:
+        _index(state, "mass", key)
+    for s in jump.set:
+        _index(state, s, f"{key}.set")
+    if jump.delta_v is not None:
+        velocity_states(state, f"{key}.delta_v")
 
 
 #: compiled systems by the identity of their (immutable) OdeSystem and settings
@@ -430,16 +548,19 @@ def fly(
         failure = flown.run.failure
         last = flown.run.events[-1] if flown.run.events else None
         event = next((e for e in system.declared_events if last and e.name == last.name), None)
-        if failure is not None or event is None or event.action != "goto":
+        if failure is not None or event is None or event.action not in ("goto", "stop"):
+            break
+        t, x_event = float(flown.run.times[-1]), flown.run.states[-1]
+        key = mission.event_key(current, event)
+        for k, body in enumerate(event.spawned()):
+            child = system.spawn_state(event, body, x_event)
+            child_state = mission.build(body.phase).state
+            child = apply_jump(body.jump, child_state, child, t, f"{key}.{event.spawn_key(k)}")
+            spawns.append(Spawn(_spawn_name(spawns, body.name), current, t, child, body.phase))
+        if event.action == "stop":
             break
         assert event.target is not None  # a goto event names its target (validated)
-        t, x_event = float(flown.run.times[-1]), flown.run.states[-1]
-        x = apply_jump(event.jump, system.state, x_event, t, mission.event_key(current, event))
-        if event.spawn is not None:
-            child = system.spawn_state(event, x_event)
-            spawns.append(
-                Spawn(_spawn_name(spawns, event.spawn.name), current, t, child, event.spawn.phase)
-            )
+        x = apply_jump(event.jump, system.state, x_event, t, key)
         current = event.target
         x = carry_state(system.state, x, mission.build(current).state)
     else:

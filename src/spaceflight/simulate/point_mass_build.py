@@ -25,7 +25,7 @@ from spaceflight.dynamics.point_mass import PointMassDynamics
 from spaceflight.dynamics.point_mass_model import PointMassModel
 from spaceflight.guidance.base import Law
 from spaceflight.guidance.laws import BankLaw, BankReversal, MachSchedule
-from spaceflight.mission.phases import PhaseEventSpec
+from spaceflight.mission.phases import PhaseEventSpec, SpawnSpec
 from spaceflight.mission.point_mass import GuidanceSpec, PhaseSpec, PointMassCase
 from spaceflight.mission.quantity import FieldError
 from spaceflight.mission.vehicle_spec import VehicleSpec
@@ -207,12 +207,13 @@ class PointMassSystem:
             ]
         return []
 
-    def spawn_state(self, event: PhaseEventSpec, x_event: np.ndarray) -> np.ndarray:
+    def spawn_state(
+        self, event: PhaseEventSpec, spawn: SpawnSpec, x_event: np.ndarray
+    ) -> np.ndarray:
         """The event's state with the spawned body's mass: ``spawn.mass``, else the
         jump's ``drop_mass``."""
         child = np.array(x_event, dtype=float, copy=True)
-        assert event.spawn is not None
-        mass = event.spawn.mass or (event.jump.drop_mass if event.jump else None)
+        mass = event.spawn_mass(spawn)
         if mass is not None:
             child[self.state.index("mass")] = mass
         return child
