@@ -220,9 +220,11 @@ class RigidBody6DoF(ControlledDynamics):
             air = self.atmosphere.expressions(altitude)
             density = air["density"] * p["density_scale"]
             pressure, sound = air["pressure"], air["speed_of_sound"]
-        else:
-            density, pressure, sound = 0.0, 0.0, 1.0
+            temperature = air["temperature"]
+        else:  # no air: zero, as the vacuum atmosphere reports it
+            density, pressure, sound, temperature = 0.0, 0.0, 1.0, 0.0
         s |= {"density": density, "pressure": pressure, "speed_of_sound": sound}
+        s["temperature"] = temperature
         s |= {"airspeed": airspeed, "angle_of_attack": alpha, "sideslip": beta, "v_air_B": v_air_B}
         mach = airspeed / sound if self.atmosphere is not None else 0.0 * airspeed
         s |= {"total_angle_of_attack": total, "mach": mach}
@@ -347,6 +349,7 @@ class RigidBody6DoF(ControlledDynamics):
             "thrust_N": ca.norm_2(forces["thrust"]),
             "mass_flow_kg_s": flow,
             "density_kg_m3": s["density"],
+            "temperature_K": s["temperature"],
             "pitch_deg": s["pitch"] * _DEG,
             "yaw_deg": s["yaw"] * _DEG,
             "roll_deg": s["roll"] * _DEG,

@@ -32,7 +32,10 @@ rigid_body`) through phases of the one phase loop. Sections:
 ``[[phases]]``
     ``name``, ``configuration`` (1-based), ``controlled`` (false: a spent stage, flown
     uncontrolled), ``control`` (``tvc``: stage k burning; ``rcs``: a ballistic coast
-    under the reaction-control law, ``control.rcs``) and ``events``
+    under the reaction-control law, ``control.rcs``), for an uncontrolled phase the
+    ``body`` flown (default stage k's structure; or a ``jettisoned`` or ``payload`` part
+    by name: the fairing, the payload) and its ``drag`` (default ``vehicle.spent_aero``),
+    and ``events``
     (:class:`~spaceflight.mission.phases.PhaseEventSpec`:
     ``burnout``, ``phase_time``, ``time``, ``altitude``, ``mach``, ``dynamic_pressure``;
     a ``goto`` with ``jump`` and ``spawn`` is a separation). Every phase ends at ground
@@ -78,6 +81,8 @@ LAUNCHER_TRIGGERS = frozenset(
     {"burnout", "phase_time", "time", "altitude", "mach", "dynamic_pressure"}
 )
 Rate = Annotated[float, Unit("rad/s")]
+#: the stand-in RCS torque limit per axis [N m] (:class:`RcsSpec`)
+RCS_MAX_TORQUE = 5000.0
 Hertz = Annotated[float, Unit("Hz")]
 
 
@@ -217,13 +222,19 @@ class RcsSpec(CaseModel):
     pitch (and yaw) axis, :math:`I\\ddot\\theta = k_p\\theta_e - k_d\\dot\\theta`:
     :math:`k_p = I\\omega^2`, :math:`k_d = 2\\xi\\omega I`, :math:`k_i = 0`, with
     :math:`I` the configuration's transverse inertia (default ``frequency`` and
-    ``damping``: the seed's TVC poles, eqs. 33-37). ``max_torque`` [N m] per axis (0:
-    no limit).
+    ``damping``: the seed's TVC poles, eqs. 33-37). ``max_torque`` [N m]: the torque
+    each of the pitch and yaw axes saturates at (``"0 N*m"``: no limit). The seed gives
+    no RCS sizing; the default, :data:`RCS_MAX_TORQUE` (5 kN m), is a stated stand-in: a
+    1 kN hot-gas thruster pair 2.5 m from the centre of mass (the shipped case needs
+    about 2.7 kN m: its configuration 3 coasts through 1.8 kPa, where aerodynamically
+    unstable; see ``docs/validation/sixdof.md``).
     """
 
     frequency: Annotated[Rate, Field(gt=0.0)] = 3.1464
     damping: Annotated[float, Field(gt=0.0)] = 0.8645
-    max_torque: Annotated[float, Unit("N*m"), Field(ge=0.0)] = 0.0
+    max_torque: Annotated[float, Unit("N*m"), Field(ge=0.0, allow_inf_nan=False)] = (
+        RCS_MAX_TORQUE
+    )
 
 
 class ControlSpec(CaseModel):
@@ -334,14 +345,27 @@ class LauncherPhaseSpec(CaseModel):
 
     ``control``: ``tvc``, stage k burning under thrust-vector control (eqs. 29-30), or
     ``rcs``, configuration k coasting (no thrust) under the reaction-control law
-    (eqs. 31-32, ``control.rcs``); ignored with ``controlled = false``.
+    (eqs. 31-32, ``control.rcs``); ignored with ``controlled = false``. An uncontrolled
+    phase flies stage k's spent structure, or ``body``: the name of a ``jettisoned``
+    part of a stage or of a ``payload`` part (``mass_properties``), with ``drag`` (a
+    tumbling body's drag, default ``vehicle.spent_aero``).
     """
 
     name: PhaseName
     configuration: Annotated[int, Field(ge=1)]
     controlled: bool = True
     control: Literal["tvc", "rcs"] = "tvc"
+    body: Annotated[str, Field(min_length=1)] | None = None
+    drag: SpentAeroSpec | None = None
     events: list[PhaseEventSpec] = []
+
+    @model_validator(mode="after")
+    def _body_uncontrolled(self) -> LauncherPhaseSpec:
+        for key in ("body", "drag"):
+            if self.controlled and getattr(self, key) is not None:
+                raise FieldError(key, "only an uncontrolled phase (controlled = false) flies "
+                                 "a released body")  # fmt: skip
+        return self
 
 
 class LauncherCase(CaseModel):
@@ -374,6 +398,8 @@ class LauncherCase(CaseModel):
                     f"the vehicle has {n} configurations (1 to {n})",
                     phase.configuration,
                 )
+            if phase.body is not None:
+                self.vehicle.mass_properties.released_part(phase.body, f"phases[{i}].body")
             coasting = not phase.controlled or phase.control == "rcs"
             for j, event in enumerate(phase.events):
                 if coasting and event.burnout:

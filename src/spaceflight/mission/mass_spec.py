@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal
 
+import numpy as np
 from pydantic import Field, model_validator
 
 from spaceflight.mission.quantity import (
@@ -340,6 +341,35 @@ class MassSpec(CaseModel):
                     f"the parts put the centre of mass at {[round(v, 4) for v in computed]} m, "
                     f"{miss:.3g} m away (tolerance {stage.center_of_mass_tolerance:g} m)",
                 )
+
+    def released_part(self, name: str, key: str) -> Configuration:
+        """The body of a part released in flight (a stage's ``jettisoned`` part or a
+        ``payload`` part) named ``name``, flown on its own: its mass, centre of mass and
+        inertia (it needs a shape with a positive-definite inertia).
+
+        Raises
+        ------
+        FieldError
+            At ``key``: no such part, or a part with no inertia (``shape = "point"``).
+        """
+        parts = [c for s in self.stages for c in s.jettisoned] + list(self.payload)
+        part = next((c for c in parts if c.name == name), None)
+        if part is None:
+            raise FieldError(
+                key,
+                f"no jettisoned or payload part named {name!r}; parts are "
+                f"{', '.join(repr(c.name) for c in parts) or 'none'}",
+                name,
+            )
+        component = part.component()
+        if not bool(np.all(np.linalg.eigvalsh(component.inertia_matrix()) > 0.0)):
+            raise FieldError(
+                key,
+                f"part {name!r} has no inertia to fly as a rigid body (shape "
+                f"{part.shape!r}): give it a solid_cylinder, hollow_cylinder or tensor shape",
+                name,
+            )
+        return Configuration(name, (component,))
 
     def configurations(self) -> tuple[Configuration, ...]:
         """The flight configurations, one per stage (:func:`~spaceflight.vehicle.

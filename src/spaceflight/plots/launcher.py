@@ -7,8 +7,10 @@ pressure against time with MaxQ and the HighQ region (Figs. 9-10);
 altitude against time for the vehicle and every spent body (Figs. 11, 18, 23);
 ``altitude_range.png``: altitude against the ground range from the pad (Figs. 12, 19,
 24; range along the geodesic of the WGS-84 spheroid); ``velocity.png``: Earth-relative
-speed against time (Figs. 16, 22); ``groundtrack.png``: the ground track with every
-spent body's impact point.
+speed against time (Figs. 16, 22); ``temperature.png``: the ambient (kinetic)
+temperature of the atmosphere model along the flight, against time and against altitude
+(Fig. 17; the ``temperature_K`` column); ``groundtrack.png``: the ground track with
+every spent body's impact point.
 """
 
 from __future__ import annotations
@@ -151,8 +153,25 @@ def _more_figures(result: Result, folder: Path) -> list[Path]:
     ax.legend(loc="best")
     paths.append(save_figure(figure, folder / "velocity.png"))
 
+    if "temperature_K" in t:
+        paths.append(_temperature_figure(t, folder))
     paths.append(plot_groundtrack(
         t, folder / "groundtrack.png", title="Ground track and impact points",
         events=result.summary.get("events", ()), zoom=True, bodies=mission_bodies(result),
     ))  # fmt: skip
     return paths
+
+
+def _temperature_figure(t: pd.DataFrame, folder: Path) -> Path:
+    """Fig. 17: the air temperature [K] along the flight, against time and altitude."""
+    margins = {"left": 0.075, "right": 0.985, "bottom": 0.125, "top": 0.915, "wspace": 0.25}
+    figure, (left, right) = new_figure(ncols=2, figsize=(10.0, 4.0), margins=margins)
+    left.plot(t["time_s"], t["temperature_K"], color=TRAJECTORY_COLOR)
+    left.set_xlabel("Time [s]")
+    left.set_ylabel("Ambient temperature [K]")
+    left.set_title("Temperature along the flight")
+    right.plot(t["temperature_K"], t["altitude_m"] / 1e3, color=TRAJECTORY_COLOR)
+    right.set_xlabel("Ambient temperature [K]")
+    right.set_ylabel("Altitude [km]")
+    right.set_title("Temperature against altitude")
+    return save_figure(figure, folder / "temperature.png")

@@ -42,7 +42,8 @@ __all__ = ["check_masses", "injection", "loads", "run_launcher_case"]
 def check_masses(case: LauncherCase) -> None:
     """Every separation leaves the next configuration's full mass, and spawns its spent
     stage's mass (seed 004 Table 1: configuration k+1 = configuration k at burnout minus
-    stage k's structure and jettisoned parts).
+    stage k's structure and jettisoned parts); the bodies a ``stop`` releases (payload
+    and last stage) add up to the vehicle's mass there.
 
     Raises
     ------
@@ -57,28 +58,35 @@ def check_masses(case: LauncherCase) -> None:
         # a burning stage ends at burnout (dry); a coast keeps its full mass
         end = config.dry_mass if system.burning else config.full_mass
         for j, event in enumerate(phase.events):
-            if event.action != "goto" or event.target is None:
-                continue
             key = f"phases[{i}].events[{j}]"
-            target = mission.build(event.target)
-            dropped = (event.jump.drop_mass or 0.0) if event.jump else 0.0
-            full = target.body.mass_properties.full_mass  # type: ignore[union-attr]
-            if not math.isclose(end - dropped, full, rel_tol=1e-9):
-                raise FieldError(
-                    f"{key}.jump.drop_mass",
-                    f"{phase.name!r} ends at {end:g} kg and {event.target!r} begins with "
-                    f"its configuration's {full:g} kg: the separation must drop "
-                    f"{end - full:g} kg, not {dropped:g} kg",
-                )
-            if event.spawn is not None:
-                spawned = mission.build(event.spawn.phase).body.mass_properties
-                mass = event.spawn.mass or (event.jump.drop_mass if event.jump else None)
+            if event.action == "goto" and event.target is not None:
+                target = mission.build(event.target)
+                dropped = (event.jump.drop_mass or 0.0) if event.jump else 0.0
+                full = target.body.mass_properties.full_mass  # type: ignore[union-attr]
+                if not math.isclose(end - dropped, full, rel_tol=1e-9):
+                    raise FieldError(
+                        f"{key}.jump.drop_mass",
+                        f"{phase.name!r} ends at {end:g} kg and {event.target!r} begins with "
+                        f"its configuration's {full:g} kg: the separation must drop "
+                        f"{end - full:g} kg, not {dropped:g} kg",
+                    )
+            elif event.action == "stop" and event.spawned():
+                released = sum(float(event.spawn_mass(b) or 0.0) for b in event.spawned())
+                if not math.isclose(released, end, rel_tol=1e-9):
+                    raise FieldError(
+                        f"{key}.spawn",
+                        f"{phase.name!r} ends at {end:g} kg; the bodies it releases weigh "
+                        f"{released:g} kg together (they must add up to the vehicle)",
+                    )
+            for k, body in enumerate(event.spawned()):
+                spawned = mission.build(body.phase).body.mass_properties
+                mass = event.spawn_mass(body)
                 if spawned is not None and not math.isclose(
                     float(mass or 0.0), spawned.full_mass, rel_tol=1e-9
                 ):
                     raise FieldError(
-                        f"{key}.spawn",
-                        f"the spawned body {event.spawn.name!r} flies {spawned.name!r} of "
+                        f"{key}.{event.spawn_key(k)}",
+                        f"the spawned body {body.name!r} flies {spawned.name!r} of "
                         f"{spawned.full_mass:g} kg; it is given {mass} kg",
                     )
 

@@ -17,8 +17,9 @@ ballistic (``control = "rcs"``)
     configuration k coasting (no thrust, no nozzle servo) under the coupled-axes law on
     the RCS torques (seed eqs. 31-32), gains from ``control.rcs`` (:func:`rcs_gains`);
 uncontrolled (``controlled = false``)
-    stage k's spent body: its structure's mass properties, no thrust, no control, the
-    case's ``spent_aero`` drag along the air velocity
+    stage k's spent body (its structure's mass properties), or the released part the
+    phase names (``body``: the fairing, the payload), no thrust, no control, the phase's
+    ``drag`` (default the case's ``spent_aero``) along the air velocity
     (:class:`~spaceflight.dynamics.rigid_body_terms.DragAero`), flown to ground impact.
 
 Every phase watches ``impact`` (altitude through 0 m: stop), the rigid body's failure
@@ -52,7 +53,7 @@ from spaceflight.environment.us76 import US76
 from spaceflight.frames.quaternion import dcm_to_q
 from spaceflight.guidance.base import SampledLaw
 from spaceflight.mission.launcher import LauncherAeroSpec, LauncherCase, LauncherPhaseSpec
-from spaceflight.mission.phases import PhaseEventSpec
+from spaceflight.mission.phases import PhaseEventSpec, SpawnSpec
 from spaceflight.mission.quantity import FieldError
 from spaceflight.simulate.closed_loop import ClosedLoop, close_loop
 from spaceflight.simulate.events import EventSpec
@@ -119,7 +120,10 @@ class LauncherPhaseSystem:
             motor = _motor(case, k) if self.burning else None
             return RigidBody6DoF(earth, "earth_fixed", config, motor, US76(), aero)
         spent: Configuration = stages[k].stage().spent()
-        drag = case.vehicle.spent_aero
+        if self.phase.body is not None:
+            i = case.phases.index(self.phase)
+            spent = case.vehicle.mass_properties.released_part(self.phase.body, f"phases[{i}].body")
+        drag = self.phase.drag or case.vehicle.spent_aero
         aero = DragAero(drag.model(), drag.reference_area)
         return RigidBody6DoF(earth, "earth_fixed", spent, None, US76(), aero)
 
@@ -255,12 +259,14 @@ class LauncherPhaseSystem:
             )
         return []
 
-    def spawn_state(self, event: PhaseEventSpec, x_event: np.ndarray) -> np.ndarray:
-        """The spawned body's state: the parent's by name, its mass the dropped one."""
-        assert event.spawn is not None
-        target = LauncherPhaseSystem(self.case, self.case.phase(event.spawn.phase))
+    def spawn_state(
+        self, event: PhaseEventSpec, spawn: SpawnSpec, x_event: np.ndarray
+    ) -> np.ndarray:
+        """The spawned body's state: the parent's by name, its mass its own
+        (``spawn.mass``, else the jump's ``drop_mass``)."""
+        target = LauncherPhaseSystem(self.case, self.case.phase(spawn.phase))
         named = dict(zip(self.state.names, x_event, strict=True))
-        mass = event.spawn.mass or (event.jump.drop_mass if event.jump else None)
+        mass = event.spawn_mass(spawn)
         out = np.array([named.get(n, 0.0) for n in target.state.names], dtype=float)
         out[target.state.index("mass")] = float(mass or 0.0)
         return out
