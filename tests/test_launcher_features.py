@@ -50,8 +50,13 @@ def test_retrograde_impulse_on_a_cartesian_state_is_the_hand_vector():
     # v = (3000, 4000, 0) m/s, |v| = 5000; 2440 m/s against it leaves 2560 m/s along v:
     # (1536, 2048, 0) m/s. Position and mass unchanged (drop_mass applied first).
     x = np.array([7e6, 1.0, 2.0, 3000.0, 4000.0, 0.0, 1100.0])
-    out = apply_jump(_jump(delta_v=2440.0, direction="retrograde", drop_mass=450.0),
-                     CARTESIAN, x, 330.0, "phases[3].events[0]")  # fmt: skip
+    out = apply_jump(
+        _jump(delta_v=2440.0, direction="retrograde", drop_mass=450.0),
+        CARTESIAN,
+        x,
+        330.0,
+        "phases[3].events[0]",
+    )
     assert out[3:6] == pytest.approx([1536.0, 2048.0, 0.0], abs=1e-9)
     assert out[:3].tolist() == x[:3].tolist() and out[6] == pytest.approx(650.0)
     prograde = apply_jump(_jump(delta_v=1000.0, direction="prograde"), CARTESIAN, x, 0.0, "k")
@@ -174,8 +179,10 @@ def test_the_deorbit_impulse_takes_exactly_2440_mps_off_the_third_stage(flown):
     assert stage_3["altitude_m"] == pytest.approx(injection["altitude_m"], abs=1e-6)
 
 
-@pytest.mark.parametrize(("name", "mass", "cd", "area"),
-                         [("fairing", 150.0, 1.2, 1.767146), ("payload", 450.0, 2.2, 1.130973)])  # fmt: skip
+@pytest.mark.parametrize(
+    ("name", "mass", "cd", "area"),
+    [("fairing", 150.0, 1.2, 1.767146), ("payload", 450.0, 2.2, 1.130973)],
+)
 def test_light_bodies_land_at_their_terminal_speed(flown, name, mass, cd, area):
     """At the ground, drag balances weight: v_t = sqrt(2 m g / (rho0 CD S))."""
     last = flown.extras["bodies"][name].iloc[-1]
@@ -205,12 +212,20 @@ def _rcs_case(limit: str) -> LauncherCase:
 
     data = copy.deepcopy(CASE)
     data["launch"]["altitude"] = "400 km"  # no aerodynamic moment to speak of
-    data["control"] = {"sample_rate": "0 Hz", "errors": "small_angle",
-                       "rcs": {"max_torque": limit}}  # fmt: skip
-    data["reference"] = {"times": ["0 s", "0.001 s", "8 s"],
-                         "pitch": ["0 deg", "-20 deg", "-20 deg"], "yaw": ["0 deg"] * 3}  # fmt: skip
-    data["phases"] = [{"name": "pointing", "configuration": 3, "control": "rcs",
-                       "events": [{"name": "end", "phase_time": "8 s"}]}]  # fmt: skip
+    data["control"] = {"sample_rate": "0 Hz", "errors": "small_angle", "rcs": {"max_torque": limit}}
+    data["reference"] = {
+        "times": ["0 s", "0.001 s", "8 s"],
+        "pitch": ["0 deg", "-20 deg", "-20 deg"],
+        "yaw": ["0 deg"] * 3,
+    }
+    data["phases"] = [
+        {
+            "name": "pointing",
+            "configuration": 3,
+            "control": "rcs",
+            "events": [{"name": "end", "phase_time": "8 s"}],
+        }
+    ]
     data["simulation"] = {"output_step": "0.1 s"}
     return validate_case(LauncherCase, data)
 
