@@ -256,3 +256,35 @@ def test_rcs_torque_saturates_at_its_limit(monkeypatch):
     assert free["control_torque_y_Nm"].abs().max() > 1000.0  # saturated above
     for column in ("pitch_deg", "omega_y_radps", "control_torque_y_Nm"):
         assert np.array_equal(free[column].to_numpy(), high[column].to_numpy()), column
+
+
+@pytest.mark.parametrize(("k", "x_cp_min"), [(2, -3.04), (3, -0.69)])
+def test_upper_configuration_tables_reach_table_1_centre_of_pressure(k, x_cp_min, tmp_path):
+    """Configurations 2 and 3: the centre of pressure moves aft to seed 004 Table 1's
+    most aft station ("min") at Mach 3 and stays there; the shipped files are what the
+    generator writes; the shipped case reads them."""
+    import importlib.util
+    from pathlib import Path
+
+    from spaceflight.vehicle.coefficients import aero_from_csv
+
+    root = Path(__file__).resolve().parents[1]
+    spec = importlib.util.spec_from_file_location(
+        "aero", root / "tools/build_scott_launcher_aero.py"
+    )
+    assert spec is not None and spec.loader is not None
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    shipped = root / f"src/spaceflight/data/scott_launcher/configuration{k}_aero.csv"
+    monkey = tmp_path / "out"
+    tool.OUT = monkey
+    tool.main()
+    assert (monkey / shipped.name).read_text() == shipped.read_text()
+    aero = aero_from_csv(shipped, ["CA", "CN_alpha", "x_cp"], axes=["mach"])
+    for mach in (3.0, 8.0, 25.0):
+        raw = aero.raw_expressions(mach, 0.0)
+        assert float(raw["x_cp"]) == pytest.approx(x_cp_min, abs=1e-9)
+        assert float(raw["CN_alpha"]) == pytest.approx(2.5, abs=1e-12)
+    assert float(aero.raw_expressions(0.5, 0.0)["x_cp"]) > x_cp_min  # forward subsonic
+    config = SHIPPED.model.vehicle.configurations[k - 1].aero
+    assert config.file is not None and Path(config.file).name == shipped.name

@@ -69,6 +69,10 @@ def test_a_path_relative_to_the_case_file(tmp_path):
             config["aero"]["file"] = str(source.folder / config["aero"]["file"])
     ref = parse_toml((tmp_path / "ref.toml").read_text())
     ref["vehicle"]["aero_table"]["file"] = str(source.folder / ref["vehicle"]["aero_table"]["file"])
+    for phase in ref["phases"]:  # configurations 2 and 3's tables
+        table = phase.get("vehicle", {}).get("aero_table")
+        if table is not None:
+            table["file"] = str(source.folder / table["file"])
     (tmp_path / "ref.toml").write_text(case_to_toml(ref), encoding="utf-8")
     (tmp_path / "case.toml").write_text(case_to_toml(raw), encoding="utf-8")
     case = read_case(tmp_path / "case.toml").model

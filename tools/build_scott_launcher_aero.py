@@ -1,4 +1,4 @@
-"""Generate ``src/spaceflight/data/scott_launcher/configuration1_aero.csv``.
+"""Generate ``src/spaceflight/data/scott_launcher/configuration{1,2,3}_aero.csv``.
 
 Stand-in aerodynamics of configuration 1 of the launcher study (seed 004): the whole
 20 m x 1.5 m three-stage vehicle, axisymmetric, with four fixed tail fins (no roll
@@ -33,7 +33,26 @@ Reference area :math:`S_{ref} = \\pi (1.5/2)^2 = 1.767146` m^2, reference length
   neglected). **Roll damping**: fin strip theory at the 1.2 m mean span station,
   :math:`C_{lp} = -2 C_{N\\alpha,f} (1.2/L)^2`. :math:`C_{l\\delta} = 0` (no roll control).
 
-Run: ``python tools/build_scott_launcher_aero.py`` (writes the file; deterministic).
+**Configurations 2 and 3** (10 m and 5 m, the upper stages without fins; Table 1 gives
+their centre of pressure only as its most aft value, -3.04 m and -0.69 m, "min"):
+
+* **Normal force**: the nose's slender-body slope 2 /rad (Munk) at every Mach number, at
+  :math:`x_n` (configuration 2: -2.5 m, the same fairing nose as configuration 1's body
+  term; configuration 3, whose front is the payload once the fairing is gone: -0.45 m,
+  0.4 of the payload's 1.12 m), plus the afterbody's supersonic lift carry-over, 0 up
+  to Mach 1 rising smoothly (smoothstep) to 0.5 /rad at Mach 3 and held above, at
+  :math:`x_a`, set so that the centre of pressure reaches Table 1's most aft value at
+  Mach 3 and beyond: :math:`x_a = (2.5 x_{cp,min} - 2 x_n)/0.5` (configuration 2:
+  -5.2 m; configuration 3: -1.65 m). The slope above Mach 3 (2.5 /rad) is the constant
+  the configurations had before these tables.
+* **Axial force (power off)**: the shape of configuration 1's transonic rise, for a
+  finless body: configuration 2 0.25 subsonic, 0.50 at Mach 1.1, then
+  :math:`0.15 + 0.35 (1.1/M)^{1.5}`; configuration 3 (its blunter front) 0.30, 0.60,
+  then :math:`0.20 + 0.40 (1.1/M)^{1.5}` (engineering estimates, Fleeman 2006).
+* No fins: no pitch- or roll-damping derivative is tabulated (the case declares
+  ``Cmq``, ``Clp``, ``Cl_delta`` absent), as before.
+
+Run: ``python tools/build_scott_launcher_aero.py`` (writes the files; deterministic).
 References: Barrowman, J. S., "The practical calculation of the aerodynamic
 characteristics of slender finned vehicles", M.Sc. thesis, Catholic University of
 America, 1967; Blake, W. B., Missile DATCOM User's Manual, AFRL-VA-WP-TR-1998-3009.
@@ -82,8 +101,53 @@ def rows() -> list[str]:
     return out
 
 
+#: configurations 2 and 3: nose station, Table 1's most aft x_cp [m], axial-force shape
+UPPER = {
+    2: {"x_nose": -2.5, "x_cp_min": -3.04, "ca": (0.25, 0.50, 0.15, 0.35), "length": 10.0},
+    3: {"x_nose": -0.45, "x_cp_min": -0.69, "ca": (0.30, 0.60, 0.20, 0.40), "length": 5.0},
+}
+CARRY_OVER = 0.5  # 1/rad, the afterbody's supersonic lift above Mach 3
+
+
+def smoothstep(x: float) -> float:
+    """0 below 0, 1 above 1, 3x^2 - 2x^3 between."""
+    x = min(max(x, 0.0), 1.0)
+    return x * x * (3.0 - 2.0 * x)
+
+
+def upper_axial(mach: float, subsonic: float, peak: float, base: float, wave: float) -> float:
+    """Power-off axial force of a finless upper configuration [-]."""
+    if mach <= 0.8:
+        return subsonic
+    if mach <= 1.1:
+        return subsonic + (peak - subsonic) * smoothstep((mach - 0.8) / 0.3)
+    return base + wave * (1.1 / mach) ** 1.5
+
+
+def upper_rows(k: int) -> list[str]:
+    """CSV rows ``mach,CA,CN_alpha,x_cp_m`` of configuration k (2 or 3)."""
+    c = UPPER[k]
+    x_after = ((BODY_SLOPE + CARRY_OVER) * c["x_cp_min"] - BODY_SLOPE * c["x_nose"]) / CARRY_OVER
+    out = []
+    for mach in (*MACH, 30.0):  # to Mach 30: a 7 km/s stage in the 187 K mesopause is Mach 25.5
+        after = CARRY_OVER * smoothstep((mach - 1.0) / 2.0)
+        slope = BODY_SLOPE + after
+        x_cp = (BODY_SLOPE * c["x_nose"] + after * x_after) / slope
+        out.append(f"{mach:g},{upper_axial(mach, *c['ca']):.6f},{slope:.6f},{x_cp:.6f}")
+    return out
+
+
 def main() -> None:
     OUT.mkdir(parents=True, exist_ok=True)
+    for k, c in UPPER.items():
+        header = [
+            f"# Stand-in aerodynamics of seed 004 configuration {k} ({c['length']:g} m x 1.5 m, no",
+            "# fins): NOT DATCOM output. Built by tools/build_scott_launcher_aero.py: nose",
+            "# slender-body lift plus the afterbody's supersonic carry-over, x_cp reaching Table",
+            f"# 1's most aft {c['x_cp_min']:g} m at Mach 3. S_ref = 1.767146 m^2; CN_alpha /rad.",
+            "mach,CA,CN_alpha,x_cp_m",
+        ]
+        (OUT / f"configuration{k}_aero.csv").write_text("\n".join(header + upper_rows(k)) + "\n")
     header = [
         "# Stand-in aerodynamics of seed 004 configuration 1 (20 m x 1.5 m, fins, no roll",
         "# control): NOT DATCOM output. Built by tools/build_scott_launcher_aero.py from",

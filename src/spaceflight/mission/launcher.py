@@ -226,7 +226,7 @@ class RcsSpec(CaseModel):
     each of the pitch and yaw axes saturates at (``"0 N*m"``: no limit). The seed gives
     no RCS sizing; the default, :data:`RCS_MAX_TORQUE` (5 kN m), is a stated stand-in: a
     1 kN hot-gas thruster pair 2.5 m from the centre of mass (the shipped case needs
-    about 2.7 kN m: its configuration 3 coasts through 1.8 kPa, where aerodynamically
+    about 2.55 kN m: its configuration 3 coasts through 1.8 kPa, where aerodynamically
     unstable; see ``docs/validation/sixdof.md``).
     """
 
