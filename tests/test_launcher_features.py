@@ -288,3 +288,26 @@ def test_upper_configuration_tables_reach_table_1_centre_of_pressure(k, x_cp_min
     assert float(aero.raw_expressions(0.5, 0.0)["x_cp"]) > x_cp_min  # forward subsonic
     config = SHIPPED.model.vehicle.configurations[k - 1].aero
     assert config.file is not None and Path(config.file).name == shipped.name
+
+
+def test_the_same_impulse_jump_on_a_point_mass_mission():
+    """The impulse is the mission core's, not the launcher's: on the two-stage sounding
+    rocket (spherical point-mass state) a prograde 100 m/s at separation, and a
+    retrograde 50 m/s on the spawned spent stage, change the speeds by exactly that."""
+    from spaceflight.io.casefile import load_case
+    from spaceflight.mission.point_mass import PointMassCase
+    from spaceflight.simulate.point_mass import run_point_mass_case
+
+    d = load_case("two-stage-sounding-rocket").model_dump()  # SI
+    event = d["phases"][0]["events"][0]
+    event["jump"] |= {"delta_v": 100.0, "direction": "prograde"}
+    event["spawn"][0]["jump"] = {"delta_v": 50.0, "direction": "retrograde"}
+    result = run_point_mass_case(PointMassCase.model_validate(d))
+    assert result.failure is None, result.failure
+    t = result.trajectory
+    before = t[t["phase"] == "stage-1"].iloc[-1]
+    after = t[t["phase"] == "stage-2"].iloc[0]
+    spent = result.extras["bodies"]["stage-1"].iloc[0]
+    assert after["velocity_mps"] == pytest.approx(before["velocity_mps"] + 100.0, abs=1e-9)
+    assert spent["velocity_mps"] == pytest.approx(before["velocity_mps"] - 50.0, abs=1e-9)
+    assert after["flight_path_angle_deg"] == pytest.approx(before["flight_path_angle_deg"])
