@@ -25,7 +25,7 @@ import pandas as pd
 from spaceflight.environment.geodesic import inverse_geodesic
 from spaceflight.environment.shapes import WGS84
 from spaceflight.plots.groundtrack import plot_groundtrack
-from spaceflight.plots.mission import mission_bodies
+from spaceflight.plots.mission import BODY_LINESTYLE, mission_bodies
 from spaceflight.plots.style import (
     SECOND_COLOR,
     TRAJECTORY_COLOR,
@@ -44,7 +44,6 @@ def plot_launcher(result: Result, out_dir: Path) -> list[Path]:
     """Write the module's figures to ``out_dir/plots/`` and return their paths."""
     t = result.trajectory
     loads = result.summary.get("loads", {})
-    bodies = dict(result.extras.get("bodies") or {})
     folder = Path(out_dir) / "plots"
     paths = []
     with figure_style():
@@ -90,9 +89,10 @@ def plot_launcher(result: Result, out_dir: Path) -> list[Path]:
 
         figure, ax = new_figure()
         ax.plot(time, t["altitude_m"] / 1e3, color=TRAJECTORY_COLOR, label="vehicle")
-        for name, frame in bodies.items():
-            ax.plot(frame["time_s"], frame["altitude_m"] / 1e3, color=SECOND_COLOR,
-                    linestyle="--", label=name)  # fmt: skip
+        for body in mission_bodies(result):
+            frame = body.trajectory
+            ax.plot(frame["time_s"], frame["altitude_m"] / 1e3, color=body.color,
+                    linestyle=BODY_LINESTYLE, label=body.name)  # fmt: skip
         ax.set_xlabel("Time [s]")
         ax.set_ylabel("Altitude [km]")
         ax.set_title("Altitude of the vehicle and the spent bodies")
@@ -115,7 +115,6 @@ def _more_figures(result: Result, folder: Path) -> list[Path]:
     """Figs. 9 (against altitude), 12/19/24, 16/22 and the ground track."""
     t = result.trajectory
     loads = result.summary.get("loads", {})
-    bodies = dict(result.extras.get("bodies") or {})
     paths = []
     figure, ax = new_figure()
     ax.plot(t["altitude_m"] / 1e3, t["dynamic_pressure_Pa"] / 1e3, color=TRAJECTORY_COLOR)
@@ -133,9 +132,10 @@ def _more_figures(result: Result, folder: Path) -> list[Path]:
     figure, ax = new_figure()
     ax.plot(_ground_range_km(t, origin), t["altitude_m"] / 1e3, color=TRAJECTORY_COLOR,
             label="vehicle")  # fmt: skip
-    for name, frame in bodies.items():
+    for body in mission_bodies(result):
+        frame = body.trajectory
         ax.plot(_ground_range_km(frame, origin), frame["altitude_m"] / 1e3,
-                color=SECOND_COLOR, linestyle="--", label=name)  # fmt: skip
+                color=body.color, linestyle=BODY_LINESTYLE, label=body.name)  # fmt: skip
     ax.set_xlabel("Ground range from the pad [km]")
     ax.set_ylabel("Altitude [km]")
     ax.set_title("Altitude against range, vehicle and spent bodies")
@@ -144,9 +144,10 @@ def _more_figures(result: Result, folder: Path) -> list[Path]:
 
     figure, ax = new_figure()
     ax.plot(t["time_s"], t["velocity_mps"] / 1e3, color=TRAJECTORY_COLOR, label="vehicle")
-    for name, frame in bodies.items():
-        ax.plot(frame["time_s"], frame["velocity_mps"] / 1e3, color=SECOND_COLOR,
-                linestyle="--", label=name)  # fmt: skip
+    for body in mission_bodies(result):
+        frame = body.trajectory
+        ax.plot(frame["time_s"], frame["velocity_mps"] / 1e3, color=body.color,
+                linestyle=BODY_LINESTYLE, label=body.name)  # fmt: skip
     ax.set_xlabel("Time [s]")
     ax.set_ylabel("Earth-relative speed [km/s]")
     ax.set_title("Speed of the vehicle and the spent bodies")

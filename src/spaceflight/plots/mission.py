@@ -43,7 +43,7 @@ __all__ = [
 #: none is the start green, end red or limit orange of the figures).
 PHASE_COLORS: tuple[str, ...] = (TRAJECTORY_COLOR, "#17a2b8", "#7d3c98", "#1e8449", "#b7950b")
 #: Colours of spawned bodies, in spawn order.
-BODY_COLORS: tuple[str, ...] = ("0.35", "#a04000", "#5d6d7e", "#78281f")
+BODY_COLORS: tuple[str, ...] = ("0.35", "#a04000", "#5d6d7e", "#78281f", "#c71585")
 #: Line style of spawned bodies.
 BODY_LINESTYLE = "--"
 
