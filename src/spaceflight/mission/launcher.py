@@ -38,8 +38,11 @@ rigid_body`) through phases of the one phase loop. Sections:
     and ``events``
     (:class:`~spaceflight.mission.phases.PhaseEventSpec`:
     ``burnout``, ``phase_time``, ``time``, ``altitude``, ``mach``, ``dynamic_pressure``;
-    a ``goto`` with ``jump`` and ``spawn`` is a separation). Every phase ends at ground
-    impact (``impact``).
+    a ``goto`` with ``jump`` and ``spawn`` is a separation, several bodies at once with a
+    list of spawns (stage 2 and the fairing); a ``stop`` with spawns ends the vehicle by
+    releasing its last pieces (payload and third stage), each spawned body with its own
+    optional ``jump``, e.g. the de-orbit impulse ``{ delta_v = "2.44 km/s", direction =
+    "retrograde" }``). Every phase ends at ground impact (``impact``).
 ``[simulation]``
     integrator, tolerances, output step and time limit.
 
