@@ -24,7 +24,7 @@ from spaceflight.mission.launcher import LauncherCase
 from spaceflight.mission.phases import JumpSpec
 from spaceflight.mission.quantity import FieldError
 from spaceflight.simulate.launcher import check_masses, run_launcher_case
-from spaceflight.simulate.phased import apply_jump
+from spaceflight.simulate.jumps import apply_jump
 
 CARTESIAN = Layout(
     [Variable(n, "m") for n in ("x_E", "y_E", "z_E")]

@@ -23,7 +23,7 @@ named signal, with an action:
 A jump is a mass change (``drop_mass`` or ``mass``), named states set (``set``) and an
 impulsive velocity change (``delta_v`` along ``direction``, ``retrograde`` or
 ``prograde``: against or along the velocity the state carries), applied by
-:func:`spaceflight.simulate.phased.apply_jump` for every kind of flight with a velocity.
+:func:`spaceflight.simulate.jumps.apply_jump` for every kind of flight with a velocity.
 
 Example::
 
@@ -132,7 +132,7 @@ class JumpSpec(CaseModel):
     > 0, ``"2.44 km/s"``) with ``direction`` ``retrograde`` (against the velocity the
     state carries) or ``prograde`` (along it) is an impulsive burn: the position and the
     attitude are unchanged, the velocity changes by ``delta_v`` along the unit velocity
-    (:func:`spaceflight.simulate.phased.apply_jump`); the propellant it would burn is not
+    (:func:`spaceflight.simulate.jumps.apply_jump`); the propellant it would burn is not
     modelled (an impulse, as in the launcher study's de-orbit, seed 004).
     """
 
