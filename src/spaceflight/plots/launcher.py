@@ -7,8 +7,10 @@ pressure against time with MaxQ and the HighQ region (Figs. 9-10);
 altitude against time for the vehicle and every spent body (Figs. 11, 18, 23);
 ``altitude_range.png``: altitude against the ground range from the pad (Figs. 12, 19,
 24; range along the geodesic of the WGS-84 spheroid); ``velocity.png``: Earth-relative
-speed against time (Figs. 16, 22); ``groundtrack.png``: the ground track with every
-spent body's impact point.
+speed against time (Figs. 16, 22); ``temperature.png``: the ambient (kinetic)
+temperature of the atmosphere model along the flight, against time and against altitude
+(Fig. 17; the ``temperature_K`` column); ``groundtrack.png``: the ground track with
+every spent body's impact point.
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ import pandas as pd
 from spaceflight.environment.geodesic import inverse_geodesic
 from spaceflight.environment.shapes import WGS84
 from spaceflight.plots.groundtrack import plot_groundtrack
-from spaceflight.plots.mission import mission_bodies
+from spaceflight.plots.mission import BODY_LINESTYLE, mission_bodies
 from spaceflight.plots.style import (
     SECOND_COLOR,
     TRAJECTORY_COLOR,
@@ -42,7 +44,6 @@ def plot_launcher(result: Result, out_dir: Path) -> list[Path]:
     """Write the module's figures to ``out_dir/plots/`` and return their paths."""
     t = result.trajectory
     loads = result.summary.get("loads", {})
-    bodies = dict(result.extras.get("bodies") or {})
     folder = Path(out_dir) / "plots"
     paths = []
     with figure_style():
@@ -88,9 +89,10 @@ def plot_launcher(result: Result, out_dir: Path) -> list[Path]:
 
         figure, ax = new_figure()
         ax.plot(time, t["altitude_m"] / 1e3, color=TRAJECTORY_COLOR, label="vehicle")
-        for name, frame in bodies.items():
-            ax.plot(frame["time_s"], frame["altitude_m"] / 1e3, color=SECOND_COLOR,
-                    linestyle="--", label=name)  # fmt: skip
+        for body in mission_bodies(result):
+            frame = body.trajectory
+            ax.plot(frame["time_s"], frame["altitude_m"] / 1e3, color=body.color,
+                    linestyle=BODY_LINESTYLE, label=body.name)  # fmt: skip
         ax.set_xlabel("Time [s]")
         ax.set_ylabel("Altitude [km]")
         ax.set_title("Altitude of the vehicle and the spent bodies")
@@ -113,7 +115,6 @@ def _more_figures(result: Result, folder: Path) -> list[Path]:
     """Figs. 9 (against altitude), 12/19/24, 16/22 and the ground track."""
     t = result.trajectory
     loads = result.summary.get("loads", {})
-    bodies = dict(result.extras.get("bodies") or {})
     paths = []
     figure, ax = new_figure()
     ax.plot(t["altitude_m"] / 1e3, t["dynamic_pressure_Pa"] / 1e3, color=TRAJECTORY_COLOR)
@@ -131,9 +132,10 @@ def _more_figures(result: Result, folder: Path) -> list[Path]:
     figure, ax = new_figure()
     ax.plot(_ground_range_km(t, origin), t["altitude_m"] / 1e3, color=TRAJECTORY_COLOR,
             label="vehicle")  # fmt: skip
-    for name, frame in bodies.items():
+    for body in mission_bodies(result):
+        frame = body.trajectory
         ax.plot(_ground_range_km(frame, origin), frame["altitude_m"] / 1e3,
-                color=SECOND_COLOR, linestyle="--", label=name)  # fmt: skip
+                color=body.color, linestyle=BODY_LINESTYLE, label=body.name)  # fmt: skip
     ax.set_xlabel("Ground range from the pad [km]")
     ax.set_ylabel("Altitude [km]")
     ax.set_title("Altitude against range, vehicle and spent bodies")
@@ -142,17 +144,35 @@ def _more_figures(result: Result, folder: Path) -> list[Path]:
 
     figure, ax = new_figure()
     ax.plot(t["time_s"], t["velocity_mps"] / 1e3, color=TRAJECTORY_COLOR, label="vehicle")
-    for name, frame in bodies.items():
-        ax.plot(frame["time_s"], frame["velocity_mps"] / 1e3, color=SECOND_COLOR,
-                linestyle="--", label=name)  # fmt: skip
+    for body in mission_bodies(result):
+        frame = body.trajectory
+        ax.plot(frame["time_s"], frame["velocity_mps"] / 1e3, color=body.color,
+                linestyle=BODY_LINESTYLE, label=body.name)  # fmt: skip
     ax.set_xlabel("Time [s]")
     ax.set_ylabel("Earth-relative speed [km/s]")
     ax.set_title("Speed of the vehicle and the spent bodies")
     ax.legend(loc="best")
     paths.append(save_figure(figure, folder / "velocity.png"))
 
+    if "temperature_K" in t:
+        paths.append(_temperature_figure(t, folder))
     paths.append(plot_groundtrack(
         t, folder / "groundtrack.png", title="Ground track and impact points",
         events=result.summary.get("events", ()), zoom=True, bodies=mission_bodies(result),
     ))  # fmt: skip
     return paths
+
+
+def _temperature_figure(t: pd.DataFrame, folder: Path) -> Path:
+    """Fig. 17: the air temperature [K] along the flight, against time and altitude."""
+    margins = {"left": 0.075, "right": 0.985, "bottom": 0.125, "top": 0.915, "wspace": 0.25}
+    figure, (left, right) = new_figure(ncols=2, figsize=(10.0, 4.0), margins=margins)
+    left.plot(t["time_s"], t["temperature_K"], color=TRAJECTORY_COLOR)
+    left.set_xlabel("Time [s]")
+    left.set_ylabel("Ambient temperature [K]")
+    left.set_title("Temperature along the flight")
+    right.plot(t["temperature_K"], t["altitude_m"] / 1e3, color=TRAJECTORY_COLOR)
+    right.set_xlabel("Ambient temperature [K]")
+    right.set_ylabel("Altitude [km]")
+    right.set_title("Temperature against altitude")
+    return save_figure(figure, folder / "temperature.png")

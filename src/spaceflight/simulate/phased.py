@@ -16,8 +16,11 @@ new kind of flight is one more, with no second loop.
 
 State jumps (:class:`~spaceflight.mission.phases.JumpSpec`) act on the state by name:
 ``drop_mass`` and ``mass`` on the state ``mass``, ``set`` on any named state (a
-controller's integral reset to zero, say). A jump naming a state the phase's dynamics do
-not have is a case error at the jump's key, found before the flight starts.
+controller's integral reset to zero, say), ``delta_v`` on the velocity (the Cartesian
+``vx_F, vy_F, vz_F`` of a frame F, or the spherical ``speed``, ``flight_path_angle``,
+``heading``). A jump naming a state the phase's dynamics do not have is a case error at
+the jump's key, found before the flight starts. A spawned body's own jump (a de-orbit
+impulse) is applied, the same way, to its state in its first phase.
 """
 
 from __future__ import annotations
@@ -30,8 +33,7 @@ import numpy as np
 import pandas as pd
 
 from spaceflight.dynamics.layout import Layout
-from spaceflight.mission.phases import JumpSpec, PhaseEventSpec
-from spaceflight.mission.quantity import FieldError
+from spaceflight.mission.phases import PhaseEventSpec, SpawnSpec
 from spaceflight.simulate.closed_loop import ClosedLoop
 from spaceflight.simulate.engine import (
     Compiled,
@@ -42,6 +44,13 @@ from spaceflight.simulate.engine import (
     sample,
 )
 from spaceflight.simulate.integrators import IntegratorSettings
+from spaceflight.simulate.jumps import (
+    apply_impulse,
+    apply_jump,
+    carry_state,
+    check_jump,
+    velocity_states,
+)
 from spaceflight.simulate.result import Event
 
 __all__ = [
@@ -51,12 +60,14 @@ __all__ = [
     "PhaseSystem",
     "PhasedMission",
     "Spawn",
+    "apply_impulse",
     "apply_jump",
     "check_jumps",
     "fly",
     "finite_or_none",
     "fly_phase",
     "phase_summaries",
+    "velocity_states",
 ]
 
 #: a mission longer than this many phase changes is reported as a loop
@@ -119,8 +130,11 @@ class PhaseSystem(Protocol):
         flown); ``first`` is True for the mission's first phase."""
         ...
 
-    def spawn_state(self, event: PhaseEventSpec, x_event: np.ndarray) -> np.ndarray:
-        """The state a body spawned by ``event`` starts with."""
+    def spawn_state(
+        self, event: PhaseEventSpec, spawn: SpawnSpec, x_event: np.ndarray
+    ) -> np.ndarray:
+        """The state the body ``spawn`` of ``event`` starts with (in the layout of its
+        first phase, ``spawn.phase``), before its own jump."""
         ...
 
 
@@ -204,84 +218,6 @@ class Flight:
         return pd.concat([p.trajectory for p in self.phases], ignore_index=True)
 
 
-def carry_state(before: Layout, x: np.ndarray, after: Layout) -> np.ndarray:
-    """The state entering a phase whose layout is ``after`` from ``x`` in ``before``.
-
-    The same layout: ``x`` unchanged. Otherwise by state name (a 6-DoF launcher's
-    burning phase carries its nozzle servo, a coasting one its RCS torques): a component
-    ``after`` shares with ``before`` keeps its value, a new one starts at 0 (a new
-    controller's integrals and held commands; held commands are sampled at the phase's
-    start).
-    """
-    if tuple(before.names) == tuple(after.names):
-        return x
-    named = dict(zip(before.names, np.asarray(x, dtype=float), strict=True))
-    return np.array([named.get(n, 0.0) for n in after.names], dtype=float)
-
-
-def apply_jump(
-    jump: JumpSpec | None, state: Layout, x: np.ndarray, t: float, key: str
-) -> np.ndarray:
-    """The state after a ``goto`` event's jump, applied by state name.
-
-    .. math::
-
-        m^+ = m^- - \\Delta m \\;(\\texttt{drop\\_mass}), \\quad m^+ = m_{set}
-        \\;(\\texttt{mass}), \\quad x_i^+ = v_i \\;(\\texttt{set} = \\{x_i = v_i\\})
-
-    Parameters
-    ----------
-    jump : JumpSpec or None
-    state : Layout
-        The phase's state layout (names, SI units).
-    x : numpy.ndarray
-        State at the event, SI.
-    t : float
-        Event time, [s] (for messages).
-    key : str
-        Key path of the event (``phases[i].events[j]``).
-
-    Returns
-    -------
-    numpy.ndarray
-        The state the next phase begins with.
-
-    Raises
-    ------
-    FieldError
-        The jump names a state the dynamics do not have, or would leave no mass.
-    """
-    out = np.array(x, dtype=float, copy=True)
-    if jump is None:
-        return out
-    if jump.drop_mass is not None or jump.mass is not None:
-        k = _index(state, "mass", f"{key}.jump")
-        if jump.drop_mass is not None:
-            out[k] = x[k] - jump.drop_mass
-            if not out[k] > 0.0:
-                raise FieldError(
-                    f"{key}.jump.drop_mass",
-                    f"at t = {t:.3f} s dropping {jump.drop_mass:g} kg from {x[k]:g} kg leaves "
-                    f"{out[k]:g} kg (must stay > 0 kg)",
-                    jump.drop_mass,
-                )
-        if jump.mass is not None:
-            out[k] = jump.mass
-    for name, value in jump.set.items():
-        out[_index(state, name, f"{key}.jump.set")] = value
-    return out
-
-
-def _index(state: Layout, name: str, key: str) -> int:
-    if name not in state.names:
-        raise FieldError(
-            f"{key}.{name}" if key.endswith(".set") else key,
-            f"the state has no {name!r}; its states are {', '.join(state.names)}",
-            name,
-        )
-    return state.index(name)
-
-
 def check_jumps(mission: PhasedMission) -> None:
     """Check every declared jump against its phase's state names before the flight.
 
@@ -297,10 +233,12 @@ def check_jumps(mission: PhasedMission) -> None:
             if event.jump is None:
                 continue
             key = mission.event_key(name, event)
-            if event.jump.drop_mass is not None or event.jump.mass is not None:
-                _index(state, "mass", f"{key}.jump")
-            for s in event.jump.set:
-                _index(state, s, f"{key}.jump.set")
+            check_jump(event.jump, state, f"{key}.jump")
+        for event in system.declared_events:
+            for k, spawn in enumerate(event.spawned()):
+                if spawn.jump is not None:
+                    key = f"{mission.event_key(name, event)}.{event.spawn_key(k)}.jump"
+                    check_jump(spawn.jump, mission.build(spawn.phase).state, key)
 
 
 #: compiled systems by the identity of their (immutable) OdeSystem and settings
@@ -434,16 +372,19 @@ def fly(
         failure = flown.run.failure
         last = flown.run.events[-1] if flown.run.events else None
         event = next((e for e in system.declared_events if last and e.name == last.name), None)
-        if failure is not None or event is None or event.action != "goto":
+        if failure is not None or event is None or event.action not in ("goto", "stop"):
+            break
+        t, x_event = float(flown.run.times[-1]), flown.run.states[-1]
+        key = mission.event_key(current, event)
+        for k, body in enumerate(event.spawned()):
+            child = system.spawn_state(event, body, x_event)
+            child_state = mission.build(body.phase).state
+            child = apply_jump(body.jump, child_state, child, t, f"{key}.{event.spawn_key(k)}")
+            spawns.append(Spawn(_spawn_name(spawns, body.name), current, t, child, body.phase))
+        if event.action == "stop":
             break
         assert event.target is not None  # a goto event names its target (validated)
-        t, x_event = float(flown.run.times[-1]), flown.run.states[-1]
-        x = apply_jump(event.jump, system.state, x_event, t, mission.event_key(current, event))
-        if event.spawn is not None:
-            child = system.spawn_state(event, x_event)
-            spawns.append(
-                Spawn(_spawn_name(spawns, event.spawn.name), current, t, child, event.spawn.phase)
-            )
+        x = apply_jump(event.jump, system.state, x_event, t, key)
         current = event.target
         x = carry_state(system.state, x, mission.build(current).state)
     else:
