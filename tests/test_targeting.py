@@ -128,3 +128,15 @@ def test_targeting_and_monte_carlo_name_the_kind_they_apply_to() -> None:
     for function in (target_case, monte_carlo):
         with pytest.raises(TypeError, match="point-mass cases, not 'attitude'"):
             function(load_case("isee3-nominal-spin"))
+
+
+def test_targeting_refuses_an_impulse_on_the_targeted_chain() -> None:
+    from spaceflight.mission.quantity import FieldError
+
+    d = load_case("hermes-aoa-bank").model_dump()
+    case = _split_in_two(d, 400.0).model_dump()
+    case["phases"][0]["events"][0]["jump"] = {"delta_v": 10.0, "direction": "retrograde"}
+    with pytest.raises(FieldError) as info:
+        target_case(PointMassCase.model_validate(case))
+    assert info.value.key == "phases[0].events[0].jump.delta_v"
+    assert "impulsive velocity change" in str(info.value)

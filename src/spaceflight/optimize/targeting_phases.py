@@ -37,6 +37,7 @@ import numpy as np
 from spaceflight.dynamics.layout import Layout
 from spaceflight.mission.initial_state import initial_state
 from spaceflight.mission.point_mass import PhaseSpec, PointMassCase
+from spaceflight.mission.quantity import FieldError
 from spaceflight.optimize.ocp import (
     Constraint,
     Link,
@@ -251,6 +252,16 @@ def _jump(system: Any, run: PhaseRun, bound: list[str]) -> tuple[dict[str, Any],
     jumps: dict[str, Any] = {n: None for n in bound}  # each phase binds its own
     fixed: dict[str, float] = {}
     jump = event.jump
+    if jump is not None and jump.delta_v is not None:
+        i = system.case.phases.index(system.phase)
+        j = list(system.declared_events).index(event)
+        raise FieldError(
+            f"phases[{i}].events[{j}].jump.delta_v",
+            "targeting links the phases of the targeted body by continuity with mass or "
+            "state jumps; an impulsive velocity change on its chain is not modelled "
+            "(target the flight up to the impulse, or fly it without targeting)",
+            jump.delta_v,
+        )
     if jump is not None:
         if jump.drop_mass is not None:
             jumps["mass"] = -float(jump.drop_mass)
