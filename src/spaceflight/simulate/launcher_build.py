@@ -275,7 +275,7 @@ class LauncherPhaseSystem:
     ) -> np.ndarray:
         """The spawned body's state: the parent's by name, its mass its own
         (``spawn.mass``, else the jump's ``drop_mass``)."""
-        target = LauncherPhaseSystem(self.case, self.case.phase(spawn.phase))
+        target = launcher_mission(self.case).build(spawn.phase)  # built once per mission
         named = dict(zip(self.state.names, x_event, strict=True))
         mass = event.spawn_mass(spawn)
         out = np.array([named.get(n, 0.0) for n in target.state.names], dtype=float)
