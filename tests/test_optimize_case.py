@@ -229,3 +229,37 @@ def test_sweep_of_an_optimize_case_on_the_campaign_machinery(tmp_path: Path, cap
     assert list(runs["optimize.phases[0].duration"]) == [50.0, 100.0]
     assert runs["converged"].all()
     assert runs["objective"].to_numpy() == pytest.approx([1000.0, 1000.0], abs=1e-3)
+
+
+def test_sweep_warm_starts_each_point_from_its_neighbour_in_value_order(
+    tmp_path: Path, capsys
+) -> None:
+    """Issue 9 item 5: the points of a block are solved in order of the swept value (here
+    given in reverse), each from the previous point's solution (``guess_sample``);
+    ``--no-warm-start`` solves each from the case's own guess."""
+    import pandas as pd
+
+    from spaceflight.runners.campaign_tasks import solve_order
+
+    assert list(solve_order([[3.0, 1.0], [1.0, 2.0], [1.0, 1.0]])) == [2, 1, 0]
+    case = str(_write(tmp_path, SMALL))
+    key = "optimize.phases[0].duration"
+    status, message = _run(
+        capsys, "sweep", case, f"{key}=100,75,50 s", "--executor", "in-process",
+        "--out", str(tmp_path / "warm"),
+    )  # fmt: skip
+    assert status == 0, message
+    warm = pd.read_csv(tmp_path / "warm" / "runs.csv")
+    assert list(warm[key]) == [100.0, 75.0, 50.0]
+    assert list(warm["guess_sample"]) == [1, 2, -1]  # 50 s first, then 75 s, then 100 s
+    assert warm["converged"].all()
+    assert warm["objective"].to_numpy() == pytest.approx([1000.0] * 3, abs=1e-3)
+    status, message = _run(
+        capsys, "sweep", case, f"{key}=100,75,50 s", "--executor", "in-process",
+        "--no-warm-start", "--out", str(tmp_path / "cold"),
+    )  # fmt: skip
+    assert status == 0, message
+    cold = pd.read_csv(tmp_path / "cold" / "runs.csv")
+    assert "guess_sample" not in cold and cold["converged"].all()
+    # the optimum's orbit and parameters are columns of the runs (Figs. 1-2 read them)
+    assert "orbit_characteristic_energy_m2_s2" in cold

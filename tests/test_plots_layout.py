@@ -66,6 +66,8 @@ REDUCED: dict[str, Reducer] = {
     "ssto-sizing": lambda case: _collocated(case, 20),  # the same figures, 10 s not 150 s
     "ssto-sso-sizing": lambda case: _collocated(case, 20),
     "ssto-payload-sweep": lambda case: _collocated(case, 20),
+    "ssto-sso-payload-sweep": lambda case: _collocated(case, 20),
+    "ssto-upper-stage": lambda case: _collocated(case, 10),
 }
 SHIPPED = [name for name, _ in list_cases()]
 

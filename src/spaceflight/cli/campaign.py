@@ -189,7 +189,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         result = sweep(loaded, axes, out=out_dir, scheduler=args.scheduler,
                        workers=args.workers, resume=args.resume, executor=args.executor,
                        block_size=args.block_size or 8, plots=not args.no_plots,
-                       progress=progress)
+                       progress=progress, warm_start=not args.no_warm_start)
     _print(console, result, f"sweep of {loaded.model.name}: {len(result.runs)} runs")
     return _finish(console, result)
 

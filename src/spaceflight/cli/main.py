@@ -11,6 +11,7 @@ Commands::
                                 [--vary KEY=DIST ...] [--sampler mc|lhs|sobol]
                                 [--scheduler ADDRESS] [--workers N] [--resume]
     spaceflight sweep CASE KEY=VALUES ... [--out DIR] [--scheduler ADDRESS] [--workers N]
+                                [--no-warm-start]
     spaceflight optimize CASE [--out DIR] [--no-plots]
 
 ``CASE`` is a shipped case name or a path to a TOML case file. Exit status
@@ -100,6 +101,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="sampling design (default mc)")
     swept.add_argument("assignments", nargs="+", metavar="KEY=VALUES",
                        help="a key and its values: 0,5,10 rpm or linspace(a, b, n)")
+    swept.add_argument("--no-warm-start", action="store_true",
+                       help="an optimize case: solve every point from the case's own guess "
+                            "(default: each from its neighbour's solution)")
     for sub in (spread, swept):
         add_campaign_options(sub)
     return parser

@@ -57,6 +57,10 @@ class Campaign:
         The campaign file's contents.
     block_size : int
         Samples per task.
+    warm_start : bool
+        Solve each block's samples in order of their values, each from its neighbour's
+        solution (kinds whose runner takes a ``guess``:
+        :mod:`spaceflight.runners.campaign_tasks`).
     """
 
     case: BaseModel
@@ -64,6 +68,7 @@ class Campaign:
     samples: pd.DataFrame
     record: dict[str, Any]
     block_size: int = DEFAULT_BLOCK
+    warm_start: bool = False
 
     @property
     def identity(self) -> str:
@@ -199,6 +204,7 @@ def define_sweep(
     axes: Mapping[str, str | Sequence[float]],
     block_size: int = 8,
     source: str = "",
+    warm_start: bool = True,
 ) -> Campaign:
     """A full-factorial sweep of ``case``: every combination of the keys' values.
 
@@ -206,6 +212,9 @@ def define_sweep(
     ----------
     axes : mapping
         Key path -> values: text (``"0,5,10 rpm"``, ``"linspace(0, 1, 11)"``) or SI numbers.
+    warm_start : bool
+        Start each sample from its neighbour's solution, in order of the values, within
+        each block (an ``optimize`` case; other kinds ignore it). Recorded.
 
     Raises
     ------
@@ -233,8 +242,9 @@ def define_sweep(
     samples = grid_table(values)
     described = {k: {"values": v, "unit": _unit(case, t)}
                  for (k, v), t in zip(values.items(), targets, strict=True)}
-    record = _record(case, source, "sweep", {}, block_size, described, len(samples))
-    return Campaign(case, tuple(targets), samples, record, block_size)
+    settings = {"warm_start": True} if warm_start else {}  # the old identity without it
+    record = _record(case, source, "sweep", settings, block_size, described, len(samples))
+    return Campaign(case, tuple(targets), samples, record, block_size, warm_start)
 
 
 @dataclass(frozen=True)
@@ -325,7 +335,8 @@ def run_campaign(
     threads = 1 if isinstance(executor, DaskExecutor) else None
     tasks = [
         BlockTask(campaign.case, campaign.targets, k, np.arange(k * b, min(n, (k + 1) * b)),
-                  values[k * b: min(n, (k + 1) * b)], per_sample, threads, campaign.identity)
+                  values[k * b: min(n, (k + 1) * b)], per_sample, threads, campaign.identity,
+                  campaign.warm_start)
         for k in blocks
     ]
     finished = n - sum(len(t.samples) for t in tasks)

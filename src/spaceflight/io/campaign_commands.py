@@ -115,6 +115,7 @@ def sweep_campaign(
     block_size: int = 8,
     plots: bool = True,
     progress: Callable[[int, int], None] | None = None,
+    warm_start: bool = True,
 ) -> CampaignResult:
     """Run a validated case over every combination of the values of one or more keys.
 
@@ -123,12 +124,15 @@ def sweep_campaign(
     axes : mapping
         Key path -> values (``{"initial.spin_rate": "0,10,20 rpm"}``,
         ``"linspace(0, 1, 11)"``, or SI numbers).
+    warm_start : bool
+        An ``optimize`` case: solve each block's samples in order of their values, each
+        started from its neighbour's solution (:func:`spaceflight.io.campaign.define_sweep`).
     Other parameters as :func:`dispersion_campaign` (folder default ``out/NAME-sweep``).
 
     Returns
     -------
     CampaignResult
     """
-    campaign = define_sweep(model, dict(axes), block_size, source)
+    campaign = define_sweep(model, dict(axes), block_size, source, warm_start)
     return execute(campaign, _campaign_out(out, model, "-sweep"),
                    _executor(scheduler, workers, executor), resume, plots, progress)

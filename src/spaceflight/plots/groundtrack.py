@@ -274,10 +274,26 @@ def plot_groundtrack(
         axes.set_xlabel("Longitude [deg]")
         axes.set_ylabel("Latitude [deg]")
         axes.set_title(title)
-        # a zoomed map has the track anywhere: the legend goes where it hides least
-        axes.legend(loc="best" if framed else "lower left", framealpha=0.9)
+        # a zoomed map has the track anywhere: the legend goes where it hides least; on
+        # the world map in the lower left corner, else the first corner clear of labels
+        if framed:
+            axes.legend(loc="best", framealpha=0.9)
+        else:
+            _legend_clear_of(axes, taken)
         add_footnote(figure, NATURAL_EARTH_CREDIT)
         return save_figure(figure, path)
+
+
+def _legend_clear_of(axes: Axes, taken: Sequence[Any]) -> None:
+    """The world map's legend in the lower left corner, or the first other corner where
+    it covers none of the labels ``taken`` ([px] extents); the lower left when none is."""
+    renderer = axes.figure.canvas.get_renderer()
+    for loc in ("lower left", "lower right", "upper left", "upper right"):
+        legend = axes.legend(loc=loc, framealpha=0.9)
+        box = legend.get_window_extent(renderer)
+        if not any(box.overlaps(label) for label in taken):
+            return
+    axes.legend(loc="lower left", framealpha=0.9)
 
 
 def _draw_track(

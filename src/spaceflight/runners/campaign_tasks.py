@@ -8,6 +8,14 @@ sample as its own case: the case re-validated with its case keys changed
 (:func:`~spaceflight.analysis.case_keys.with_values`) and run by its kind's runner from
 the registry. Both give one row per sample.
 
+Warm start (a sweep's ``warm_start``): when the kind's runner takes a ``guess`` (an
+``optimize`` case: :func:`~spaceflight.optimize.case_run.run_optimize_case`), the block's
+samples are solved in order of their swept values (lexicographic, the first key first)
+and each is started from the solution of the previous converged sample of the block
+(its states, controls, durations and, when the transcription is the same, its
+primal-dual point); the rows say which (``guess_sample``, -1: the case's own guess).
+Blocks are independent: the first sample of each block starts from the case's guess.
+
 Samples that change case keys run on CasADi's virtual machine (no C library per
 sample). Each worker process keeps the compiled batches it built (at most
 :data:`CACHE_SIZE`, by case and keys), so a model is compiled once per worker and not
@@ -34,9 +42,11 @@ from spaceflight.analysis.case_keys import KeyTarget, with_values
 from spaceflight.analysis.dispersion import PointMassBatch, point_mass_row
 from spaceflight.runners.registry import find_kind, kind_of_model
 
-__all__ = ["BlockTask", "evaluate_block", "summary_row", "uses_batch"]
+__all__ = ["BlockTask", "evaluate_block", "solve_order", "summary_row", "takes_guess", "uses_batch"]
 
 CACHE_SIZE = 4
+#: Sections of a summary whose numbers become columns, and their column prefixes.
+_SECTIONS = {"orbit": "orbit_", "parameters": "parameter_", "resimulation": "resimulation_"}
 _BATCHES: OrderedDict[str, PointMassBatch] = OrderedDict()  # per-process model cache
 
 
@@ -60,6 +70,9 @@ class BlockTask:
         Run each sample as its own case even where a batch could.
     threads : int or None
         Threads of the compiled batch (1 on a Dask worker).
+    warm_start : bool
+        Solve the samples in order of their values, each from its neighbour's solution
+        (runners that take a ``guess``; module docstring).
     """
 
     case: BaseModel
@@ -70,6 +83,7 @@ class BlockTask:
     per_sample: bool = False
     threads: int | None = None
     digest: str = field(default="", compare=False)
+    warm_start: bool = False
 
 
 def uses_batch(case: BaseModel, targets: tuple[KeyTarget, ...]) -> bool:
@@ -101,8 +115,10 @@ def summary_row(summary: dict[str, Any], failure: str | None) -> dict[str, Any]:
 
     ``end_event`` and ``end_time_s``; each ``final`` value under its column name, each
     ``max`` and ``min`` as ``max_<column>``, ``min_<column>``; each constraint's peak
-    (``max_<name>``) and ``<name>_satisfied``; the study's own top-level numbers and
-    flags (``stable``); and ``failure``.
+    (``max_<name>``) and ``<name>_satisfied``; the numbers of an optimum's ``orbit``,
+    ``parameters`` and ``resimulation`` (``orbit_<name>``, ``parameter_<name>``,
+    ``resimulation_<name>``); the study's own top-level numbers and flags (``stable``);
+    and ``failure``.
     """
     events = summary.get("events") or []
     row: dict[str, Any] = {
@@ -118,6 +134,10 @@ def summary_row(summary: dict[str, Any], failure: str | None) -> dict[str, Any]:
     for c in summary.get("constraints") or []:
         row[f"max_{c['name']}"] = c["max"]
         row[f"{c['name']}_satisfied"] = bool(c["satisfied"])
+    for section, prefix in _SECTIONS.items():  # an optimum's orbit, parameters, mismatch
+        for name, value in (summary.get(section) or {}).items():
+            if isinstance(value, (int, float)) and not isinstance(value, bool):
+                row[prefix + name] = float(value)
     for key, value in summary.items():
         if isinstance(value, bool) and key not in row:
             row[key] = value
@@ -158,8 +178,11 @@ def _single_run(case: BaseModel) -> BaseModel:
     return case
 
 
-def _run_one(case: BaseModel, targets: tuple[KeyTarget, ...], values: np.ndarray) -> dict:
-    """One sample as its own case."""
+def _run_one(
+    case: BaseModel, targets: tuple[KeyTarget, ...], values: np.ndarray, guess: Any = None
+) -> tuple[dict, Any]:
+    """One sample as its own case: its row, and its solution when its runner takes a
+    ``guess`` (else None); ``guess`` is passed to such a runner."""
     kind = kind_of_model(case)
     by_route: dict[str, dict[str, float]] = {"case": {}, "parameter": {}, "state": {}}
     for target, value in zip(targets, values, strict=True):
@@ -173,12 +196,52 @@ def _run_one(case: BaseModel, targets: tuple[KeyTarget, ...], values: np.ndarray
             parameters=by_route["parameter"] or None,
             state=by_route["state"] or None,
         )
-        return point_mass_row(result)
+        return point_mass_row(result), None
     entry = find_kind(kind)
     runner = entry.runner()  # type: ignore[union-attr]
-    quiet = "show_progress" in inspect.signature(runner).parameters
-    result = runner(sample_case, show_progress=False) if quiet else runner(sample_case)
-    return summary_row(result.summary, result.failure)
+    accepted = inspect.signature(runner).parameters
+    options: dict[str, Any] = {"show_progress": False} if "show_progress" in accepted else {}
+    if "guess" in accepted:
+        result = runner(sample_case, guess=guess, **options)
+        solution = result.extras.get("solution") if result.extras else None
+        return summary_row(result.summary, result.failure), solution
+    result = runner(sample_case, **options)
+    return summary_row(result.summary, result.failure), None
+
+
+def takes_guess(case: BaseModel) -> bool:
+    """True when the runner of ``case``'s kind takes a warm start (``guess``)."""
+    entry = find_kind(kind_of_model(case))
+    if entry is None or kind_of_model(case) == "point-mass":
+        return False
+    return "guess" in inspect.signature(entry.runner()).parameters
+
+
+def solve_order(values: np.ndarray) -> np.ndarray:
+    """Row indices of ``values`` (one row per sample) sorted by value, lexicographic
+    with the first column as the primary key (a sweep's neighbours in turn)."""
+    v = np.atleast_2d(values)
+    return np.lexsort(v.T[::-1]) if v.size else np.arange(len(v))
+
+
+def _per_sample_rows(task: BlockTask) -> list[dict[str, Any]]:
+    values = np.atleast_2d(task.values)
+    warm = task.warm_start and takes_guess(task.case)
+    order = solve_order(values) if warm else np.arange(len(values))
+    rows: list[dict[str, Any]] = [{} for _ in range(len(values))]
+    guess, source = None, -1
+    for k in order:
+        try:
+            row, solution = _run_one(task.case, task.targets, values[k], guess)
+        except Exception as error:  # noqa: BLE001 - recorded per sample, block goes on
+            row = {"end_event": "failure", "failure": f"{type(error).__name__}: {error}"}
+            solution = None
+        if warm:
+            row["guess_sample"] = source
+            if solution is not None and getattr(solution, "success", False):
+                guess, source = solution, int(task.samples[k])
+        rows[k] = row
+    return rows
 
 
 def evaluate_block(task: BlockTask) -> pd.DataFrame:
@@ -190,16 +253,9 @@ def evaluate_block(task: BlockTask) -> pd.DataFrame:
     if not task.per_sample and uses_batch(task.case, task.targets):
         table, _ = _batch_for(task).evaluate(task.values)
     else:
-        rows = []
         changes_model = any(t.route == "case" for t in task.targets)
         with _virtual_machine(changes_model):
-            for values in np.atleast_2d(task.values):
-                try:
-                    rows.append(_run_one(task.case, task.targets, values))
-                except Exception as error:  # noqa: BLE001 - recorded per sample, block goes on
-                    rows.append({"end_event": "failure",
-                                 "failure": f"{type(error).__name__}: {error}"})
-        table = pd.DataFrame(rows)
+            table = pd.DataFrame(_per_sample_rows(task))
     table.insert(0, "block", np.full(len(table), task.block, dtype=np.int64))
     table.insert(0, "sample", np.asarray(task.samples, dtype=np.int64))
     table["failure"] = table["failure"].astype(object).where(table["failure"].notna(), None)

@@ -1,0 +1,109 @@
+"""Figs. 1-2 of seed 003: payload and mass fraction against the orbit's characteristic
+energy, with the dry-mass limits; the SSTO against the SSTO with its upper stage.
+
+The tables come from :func:`spaceflight.analysis.payload_energy.payload_energy_table`
+(SI); energies are shown in km^2/s^2 and masses in kg here only.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+from spaceflight.analysis.payload_energy import EnergySeries
+from spaceflight.plots.style import figure_style, new_figure, save_figure
+
+__all__ = ["plot_payload_energy", "plot_upper_stage_energy"]
+
+_COLORS = ("#1f4e99", "#c0392b", "#27ae60", "#8e44ad", "#d35400")
+_MARKERS = ("o", "s", "^", "D", "v")
+_C3_LABEL = "characteristic energy $C_3$ [km$^2$/s$^2$]"
+
+
+def _c3(series: EnergySeries):  # noqa: ANN202 - a NumPy array
+    return series.table["c3_m2_s2"].to_numpy() * 1e-6
+
+
+def plot_payload_energy(series: Sequence[EnergySeries], path: Path) -> Path:
+    """Seed Fig. 1: (a) residual payload and (b) mass fraction against C3, the dry-mass
+    limits dashed (payload 0 and each vehicle's dry fraction).
+
+    Parameters
+    ----------
+    series : sequence of EnergySeries
+        Sized vehicles (tables with ``payload_kg``, ``mass_fraction``, ``dry_fraction``).
+    path : pathlib.Path
+        PNG file to write.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    with figure_style():
+        figure, (left, right) = new_figure(1, 2, figsize=(11.0, 4.2), margins=None)
+        for k, s in enumerate(series):
+            color, marker = _COLORS[k % 5], _MARKERS[k % 5]
+            t = s.table
+            left.plot(_c3(s), t["payload_kg"], color=color, marker=marker, label=s.label)
+            right.plot(_c3(s), t["mass_fraction"], color=color, marker=marker, label=s.label)
+            if len(t):
+                right.axhline(float(t["dry_fraction"].iloc[0]), color=color, ls="--", lw=1.0)
+        left.axhline(0.0, color="0.3", ls="--", lw=1.0, label="dry-mass limit")
+        left.set_ylabel("payload (final minus dry mass) [kg]")
+        right.set_ylabel("final mass fraction $m_f/m_0$ [-] (dashed: dry fraction)")
+        for ax, tag in ((left, "(a)"), (right, "(b)")):
+            ax.set_xlabel(_C3_LABEL)
+            ax.set_title(tag, loc="left")
+        left.legend(loc="best", fontsize="small")
+        figure.suptitle("SSTO payload against the target orbit's energy (seed 003 Fig. 1)")
+        return save_figure(figure, Path(path))
+
+
+def plot_upper_stage_energy(
+    ssto: Sequence[EnergySeries], staged: Sequence[EnergySeries], path: Path
+) -> Path:
+    """Seed Fig. 2: (a) final mass in orbit against C3, the SSTO alone (payload above its
+    dry mass) and with the upper stage (the stage's final mass); (b) the upper stage's
+    points magnified.
+
+    Parameters
+    ----------
+    ssto : sequence of EnergySeries
+        SSTO sweeps (``payload_kg``).
+    staged : sequence of EnergySeries
+        Upper-stage sweeps (``final_mass_kg``).
+    path : pathlib.Path
+        PNG file to write.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    with figure_style():
+        figure, (left, right) = new_figure(1, 2, figsize=(11.0, 4.2), margins=None)
+        for k, s in enumerate(ssto):
+            left.plot(
+                _c3(s),
+                s.table["payload_kg"],
+                color=_COLORS[k % 5],
+                marker=_MARKERS[k % 5],
+                label=f"{s.label} (payload)",
+            )
+        for j, s in enumerate(staged, start=len(ssto)):
+            for ax in (left, right):
+                ax.plot(
+                    _c3(s),
+                    s.table["final_mass_kg"],
+                    color=_COLORS[j % 5],
+                    marker=_MARKERS[j % 5],
+                    label=s.label,
+                )
+        left.axhline(0.0, color="0.3", ls="--", lw=1.0, label="dry-mass limit")
+        left.set_ylabel("mass delivered [kg]")
+        right.set_ylabel("upper stage final mass [kg]")
+        for ax, tag in ((left, "(a)"), (right, "(b) upper stage")):
+            ax.set_xlabel(_C3_LABEL)
+            ax.set_title(tag, loc="left")
+        left.legend(loc="center right", fontsize="small")
+        figure.suptitle("SSTO and SSTO with upper stage (seed 003 Fig. 2)")
+        return save_figure(figure, Path(path))
