@@ -67,6 +67,7 @@ REDUCED: dict[str, Reducer] = {
     "ssto-sso-sizing": lambda case: _collocated(case, 20),
     "ssto-payload-sweep": lambda case: _collocated(case, 20),
     "ssto-sso-payload-sweep": lambda case: _collocated(case, 20),
+    "ssto-sso-vehicle-payload-sweep": lambda case: _collocated(case, 20),
     "ssto-upper-stage": lambda case: _collocated(case, 10),
 }
 SHIPPED = [name for name, _ in list_cases()]

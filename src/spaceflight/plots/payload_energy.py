@@ -20,6 +20,12 @@ _MARKERS = ("o", "s", "^", "D", "v")
 _C3_LABEL = "characteristic energy $C_3$ [km$^2$/s$^2$]"
 
 
+def _legend_below(axes) -> None:  # noqa: ANN001 - matplotlib Axes
+    """The legend of ``axes`` under the figure's panels (the curves fill the panels)."""
+    handles, labels = axes.get_legend_handles_labels()
+    axes.figure.legend(handles, labels, loc="outside lower center", ncol=3, fontsize="small")
+
+
 def _c3(series: EnergySeries):  # noqa: ANN202 - a NumPy array
     return series.table["c3_m2_s2"].to_numpy() * 1e-6
 
@@ -40,7 +46,7 @@ def plot_payload_energy(series: Sequence[EnergySeries], path: Path) -> Path:
     pathlib.Path
     """
     with figure_style():
-        figure, (left, right) = new_figure(1, 2, figsize=(11.0, 4.2), margins=None)
+        figure, (left, right) = new_figure(1, 2, figsize=(11.0, 5.0), margins=None)
         for k, s in enumerate(series):
             color, marker = _COLORS[k % 5], _MARKERS[k % 5]
             t = s.table
@@ -54,7 +60,7 @@ def plot_payload_energy(series: Sequence[EnergySeries], path: Path) -> Path:
         for ax, tag in ((left, "(a)"), (right, "(b)")):
             ax.set_xlabel(_C3_LABEL)
             ax.set_title(tag, loc="left")
-        left.legend(loc="best", fontsize="small")
+        _legend_below(left)
         figure.suptitle("SSTO payload against the target orbit's energy (seed 003 Fig. 1)")
         return save_figure(figure, Path(path))
 
@@ -80,7 +86,7 @@ def plot_upper_stage_energy(
     pathlib.Path
     """
     with figure_style():
-        figure, (left, right) = new_figure(1, 2, figsize=(11.0, 4.2), margins=None)
+        figure, (left, right) = new_figure(1, 2, figsize=(11.0, 5.0), margins=None)
         for k, s in enumerate(ssto):
             left.plot(
                 _c3(s),
@@ -104,6 +110,6 @@ def plot_upper_stage_energy(
         for ax, tag in ((left, "(a)"), (right, "(b) upper stage")):
             ax.set_xlabel(_C3_LABEL)
             ax.set_title(tag, loc="left")
-        left.legend(loc="center right", fontsize="small")
+        _legend_below(left)
         figure.suptitle("SSTO and SSTO with upper stage (seed 003 Fig. 2)")
         return save_figure(figure, Path(path))
