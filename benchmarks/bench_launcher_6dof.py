@@ -1,6 +1,6 @@
 """Benchmark: the whole 6-DoF launcher flight against RocketPy's Calisto and SciPy solve_ivp.
 
-Issue 8, "Performance": ``scott-launcher-6dof``, the controlled flight of Table 2 (seed
+Issue 8, "Performance": ``scott-launcher``, the controlled flight of Table 2 (seed
 004: three burns under TVC control at 100 Hz, the RCS pointing manoeuvre, injection)
 with every spent stage flown to impact, side by side in one run with
 
@@ -52,7 +52,7 @@ from spaceflight.io.casefile import load_case  # noqa: E402
 from spaceflight.simulate import launcher as launcher_run  # noqa: E402
 from spaceflight.simulate.phased import Flight, fly  # noqa: E402
 
-CASE = "scott-launcher-6dof"
+CASE = "scott-launcher"
 TARGET_ROCKETPY = 1.0
 TARGET_SCIPY = 10.0
 

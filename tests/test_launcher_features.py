@@ -36,7 +36,7 @@ SPHERICAL = Layout(
     + [Variable(n, "rad") for n in ("flight_path_angle", "heading")]
     + [Variable("mass", "kg")]
 )
-SHIPPED = read_case("scott-launcher-6dof")
+SHIPPED = read_case("scott-launcher")
 RHO0 = 1.225  # kg/m^3, US76 sea level
 G_EQUATOR = 9.78  # m/s^2 near the equator (the impacts are within 6 deg of it)
 

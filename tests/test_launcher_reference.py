@@ -23,17 +23,17 @@ from spaceflight.simulate.launcher_reference import (
     simplify,
 )
 
-FOLDER = read_case("scott-launcher-6dof").folder
+FOLDER = read_case("scott-launcher").folder
 
 
 def _raw(reference: dict) -> dict:
-    raw = copy.deepcopy(read_case("scott-launcher-6dof").raw)
+    raw = copy.deepcopy(read_case("scott-launcher").raw)
     raw["reference"] = reference
     return raw
 
 
 def test_the_shipped_case_names_its_reference():
-    case = read_case("scott-launcher-6dof").model
+    case = read_case("scott-launcher").model
     assert case.reference.case == "scott-launcher-reference"
     assert case.reference.linked_case.name == "scott-launcher-reference"
 
@@ -42,7 +42,7 @@ def test_the_shipped_case_names_its_reference():
     ("reference", "key", "words"),
     [
         ({"case": "no-such-case"}, "reference.case", "not a shipped case"),
-        ({"case": "scott-launcher-6dof"}, "reference.case", "not a steered reference"),
+        ({"case": "scott-launcher"}, "reference.case", "not a steered reference"),
         ({"case": "hermes-aoa-bank"}, "reference.case", "not a steered reference"),
         ({"case": "missing/reference.toml"}, "reference.case", "no such file"),
         ({"case": "scott-launcher-reference", "times": ["0 s", "1 s"]}, "reference.times",
@@ -89,7 +89,7 @@ def test_simplify_keeps_a_curve_within_the_tolerance():
 
 
 def test_programme_from_the_reference_run_follows_table_2_and_fig_6():
-    programme = reference_programme(read_case("scott-launcher-6dof").model)
+    programme = reference_programme(read_case("scott-launcher").model)
     t = np.asarray(programme.times)
     pitch = np.degrees(np.interp([0.0, 4.0, 20.0], t, programme.pitch))
     # Table 2: vertical climb to 4.3 s; Fig. 6: the pitch-over leaves -11 deg at 20 s
@@ -137,7 +137,7 @@ def test_the_shipped_flight_separates_table_1_masses():
     passes the mass checks; a wrong drop at stage-3 ignition is named."""
     from spaceflight.simulate.launcher import check_masses
 
-    check_masses(read_case("scott-launcher-6dof").model)
+    check_masses(read_case("scott-launcher").model)
     raw = _raw({"case": "scott-launcher-reference"})
     raw["phases"][2]["events"][0]["jump"]["drop_mass"] = "100 kg"
     case = validate_case(LauncherCase, raw, "launcher.toml", FOLDER)
@@ -174,7 +174,7 @@ def test_cli_bad_reference_exits_2_naming_the_key(reference, words, tmp_path, ca
     from spaceflight.cli.main import main
     from spaceflight.io.casefile import write_case
 
-    loaded = read_case("scott-launcher-6dof")
+    loaded = read_case("scott-launcher")
     path = write_case(tmp_path / "case.toml", loaded.raw, {"reference.case": reference},
                       data_dir=loaded.folder)  # fmt: skip
     assert main(["run", str(path), "--out", str(tmp_path / "out"), "--no-plots"]) == 2

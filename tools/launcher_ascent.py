@@ -6,7 +6,7 @@ solve_ascent` (IPOPT, then the engine's re-simulation) and prints the smallest s
 impulse that reaches the 300 km orbit, the milestones and the re-simulation mismatch as
 JSON. Exit status 0 when IPOPT converged, 1 otherwise.
 
-``--six-dof DIR``: also fly the optimum in 6-DoF: the case ``scott-launcher-6dof`` with
+``--six-dof DIR``: also fly the optimum in 6-DoF: the case ``scott-launcher`` with
 its motors at the optimal specific impulse (vacuum thrust scaled with it, so that each
 motor still burns its Table 1 propellant in its Table 1 burn time), the third-stage
 ignition at the optimum's and the optimum's pitch and yaw as its ``[reference]`` table
@@ -28,7 +28,7 @@ from spaceflight.io.casefile import read_case, write_case
 from spaceflight.optimize.launcher_ascent import REFERENCE_CASE, solve_ascent
 from spaceflight.optimize.launcher_ascent_report import programme, summary
 
-SIX_DOF_CASE = "scott-launcher-6dof"
+SIX_DOF_CASE = "scott-launcher"
 
 
 def six_dof_case(solution: Any, folder: Path) -> Path:
@@ -53,9 +53,9 @@ def six_dof_case(solution: Any, folder: Path) -> Path:
         "pitch": [f"{math.degrees(float(a))!r} deg" for a in pitch],
         "yaw": [f"{math.degrees(float(a))!r} deg" for a in yaw],
     }
-    overrides["name"] = "scott-launcher-6dof-optimal"
+    overrides["name"] = "scott-launcher-optimal"
     overrides["description"] = "Seed 004 launcher in 6-DoF on the optimised ascent"
-    path = folder / "scott-launcher-6dof-optimal.toml"
+    path = folder / "scott-launcher-optimal.toml"
     return write_case(path, raw, overrides, data_dir=loaded.folder)
 
 
