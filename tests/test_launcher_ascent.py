@@ -123,21 +123,38 @@ def test_the_programme_follows_the_optimal_controls(ascent) -> None:
 
 
 @pytest.mark.slow
-def test_the_six_dof_flies_the_optimum_into_orbit(ascent, tmp_path) -> None:
-    """``tools/launcher_ascent.py --six-dof``: the 6-DoF case on the optimum's programme,
-    with the optimal specific impulse, injects into a closed orbit whose perigee is the
-    target's 300 km (open loop: no guidance trims the injection)."""
+def test_the_shipped_six_dof_case_is_the_optimum_and_flies_into_orbit(ascent, tmp_path) -> None:
+    """``scott-launcher-optimal`` is what ``tools/launcher_ascent.py --six-dof`` writes for
+    the optimum (specific impulse, stage-3 ignition and programme), and the 6-DoF flying
+    it injects into a closed orbit whose perigee is the target's 300 km (open loop: no
+    guidance trims the injection)."""
     spec = importlib.util.spec_from_file_location(
         "ascent_tool", ROOT / "tools" / "launcher_ascent.py"
     )
     tool = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(tool)
     from spaceflight.api import run
+    from spaceflight.io.casefile import load_case as load
 
     _, solution = ascent
-    result = run(str(tool.six_dof_case(solution, tmp_path)))
+    fresh = load(str(tool.six_dof_case(solution, tmp_path)))
+    shipped = load("scott-launcher-optimal")
+    for a, b in zip(fresh.vehicle.mass_properties.stages, shipped.vehicle.mass_properties.stages,
+                    strict=True):  # fmt: skip
+        assert b.motor.specific_impulse == pytest.approx(a.motor.specific_impulse, abs=0.05)
+    ignition = [p.events[0].time for p in (fresh.phases[2], shipped.phases[2])]
+    assert ignition[1] == pytest.approx(ignition[0], abs=0.05)  # s
+    grid = np.linspace(0.0, float(shipped.reference.times[-1]), 400)
+    for name in ("pitch", "yaw"):
+        lines = [np.interp(grid, c.reference.times, getattr(c.reference, name))
+                 for c in (fresh, shipped)]  # fmt: skip
+        assert np.max(np.abs(np.degrees(lines[1] - lines[0]))) < 0.05
+    result = run("scott-launcher-optimal")
     assert result.failure is None
     orbit = result.summary["orbit"]
     assert orbit["perigee_altitude_m"] == pytest.approx(ALTITUDE, abs=5e3)
     assert orbit["eccentricity"] < 0.01
     assert orbit["inclination_deg"] == pytest.approx(62.0, abs=0.1)
+    names = {b["name"]: b for b in result.summary["bodies"]}
+    assert names["payload"]["end_event"] != "impact"  # the payload stays in orbit
+    assert names["stage-3"]["end_event"] == "impact"  # de-orbited
