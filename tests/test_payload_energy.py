@@ -71,3 +71,27 @@ def test_figures_are_written_with_a_clean_layout(tmp_path: Path, monkeypatch) ->
     two = plot_upper_stage_energy(ssto, upper, tmp_path / "upper_stage_energy.png")
     assert one.is_file() and two.is_file()
     assert problems == {"payload_energy.png": [], "upper_stage_energy.png": []}
+
+
+def test_command_draws_both_figures_from_sweep_folders(tmp_path: Path, capsys) -> None:
+    from spaceflight.cli.main import main
+
+    for name, runs in (("li", _runs()), ("us", _runs().drop(columns="parameter_initial_mass_kg"))):
+        (tmp_path / name).mkdir()
+        runs.to_csv(tmp_path / name / "runs.csv", index=False)
+    out = tmp_path / "figures"
+    status = main(["payload-energy", f"SSTO={tmp_path / 'li'}", "--upper",
+                   f"upper stage={tmp_path / 'us'}", "--out", str(out)])  # fmt: skip
+    assert status == 0
+    assert (out / "payload_energy.png").is_file() and (out / "upper_stage_energy.png").is_file()
+    printed = capsys.readouterr().out
+    assert "payload_kg" in printed and "22898" in printed  # the seed vehicle's dry mass
+
+
+def test_command_names_a_bad_sweep_argument(tmp_path: Path, capsys) -> None:
+    from spaceflight.cli.main import main
+
+    assert main(["payload-energy", str(tmp_path)]) == 2
+    assert "LABEL=SWEEP_DIR" in capsys.readouterr().err
+    assert main(["payload-energy", f"SSTO={tmp_path}"]) == 2
+    assert "runs.csv" in capsys.readouterr().err

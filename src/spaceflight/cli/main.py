@@ -74,6 +74,12 @@ def build_parser() -> argparse.ArgumentParser:
     optimum = commands.add_parser(
         "optimize", help="solve a trajectory-optimisation case (IPOPT) and re-simulate it"
     )
+    figures = commands.add_parser(
+        "payload-energy", help="seed 003 Figs. 1-2 (payload vs C3) from SSTO sweeps"
+    )
+    from spaceflight.cli.payload_energy import add_arguments
+
+    add_arguments(figures)
     for sub in (run, target, spread, swept, optimum):
         sub.add_argument("case", metavar="CASE", help="shipped case name or TOML file path")
         sub.add_argument("--out", default=None, help="output folder (default out/NAME)")
@@ -144,6 +150,10 @@ def _dispatch(args: argparse.Namespace) -> int:
         return commands.cmd_run(args)
     if args.command == "optimize":
         return commands.cmd_optimize(args)
+    if args.command == "payload-energy":
+        from spaceflight.cli.payload_energy import cmd_payload_energy
+
+        return cmd_payload_energy(args)
     if args.command in ("dispersion", "sweep"):
         from spaceflight.cli import campaign
 

@@ -26,6 +26,16 @@ def _legend_below(axes) -> None:  # noqa: ANN001 - matplotlib Axes
     axes.figure.legend(handles, labels, loc="outside lower center", ncol=3, fontsize="small")
 
 
+def _finish(figure, panels, right_tag: str, title: str, path: Path) -> Path:  # noqa: ANN001
+    """C3 axes, panel tags, the legend under the panels, the title; the figure saved."""
+    for ax, tag in zip(panels, ("(a)", right_tag), strict=True):
+        ax.set_xlabel(_C3_LABEL)
+        ax.set_title(tag, loc="left")
+    _legend_below(panels[0])
+    figure.suptitle(title)
+    return save_figure(figure, Path(path))
+
+
 def _c3(series: EnergySeries):  # noqa: ANN202 - a NumPy array
     return series.table["c3_m2_s2"].to_numpy() * 1e-6
 
@@ -57,12 +67,10 @@ def plot_payload_energy(series: Sequence[EnergySeries], path: Path) -> Path:
         left.axhline(0.0, color="0.3", ls="--", lw=1.0, label="dry-mass limit")
         left.set_ylabel("payload (final minus dry mass) [kg]")
         right.set_ylabel("final mass fraction $m_f/m_0$ [-] (dashed: dry fraction)")
-        for ax, tag in ((left, "(a)"), (right, "(b)")):
-            ax.set_xlabel(_C3_LABEL)
-            ax.set_title(tag, loc="left")
-        _legend_below(left)
-        figure.suptitle("SSTO payload against the target orbit's energy (seed 003 Fig. 1)")
-        return save_figure(figure, Path(path))
+        return _finish(
+            figure, (left, right), "(b)",
+            "SSTO payload against the target orbit's energy (seed 003 Fig. 1)", path,
+        )  # fmt: skip
 
 
 def plot_upper_stage_energy(
@@ -107,9 +115,7 @@ def plot_upper_stage_energy(
         left.axhline(0.0, color="0.3", ls="--", lw=1.0, label="dry-mass limit")
         left.set_ylabel("mass delivered [kg]")
         right.set_ylabel("upper stage final mass [kg]")
-        for ax, tag in ((left, "(a)"), (right, "(b) upper stage")):
-            ax.set_xlabel(_C3_LABEL)
-            ax.set_title(tag, loc="left")
-        _legend_below(left)
-        figure.suptitle("SSTO and SSTO with upper stage (seed 003 Fig. 2)")
-        return save_figure(figure, Path(path))
+        return _finish(
+            figure, (left, right), "(b) upper stage",
+            "SSTO and SSTO with upper stage (seed 003 Fig. 2)", path,
+        )  # fmt: skip
