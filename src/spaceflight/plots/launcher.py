@@ -16,8 +16,9 @@ every spent body's impact point.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
@@ -87,19 +88,31 @@ def plot_launcher(result: Result, out_dir: Path) -> list[Path]:
         ax.set_title("Dynamic pressure, MaxQ and HighQ")
         paths.append(save_figure(figure, folder / "dynamic_pressure.png"))
 
-        figure, ax = new_figure()
-        ax.plot(time, t["altitude_m"] / 1e3, color=TRAJECTORY_COLOR, label="vehicle")
-        for body in mission_bodies(result):
-            frame = body.trajectory
-            ax.plot(frame["time_s"], frame["altitude_m"] / 1e3, color=body.color,
-                    linestyle=BODY_LINESTYLE, label=body.name)  # fmt: skip
-        ax.set_xlabel("Time [s]")
-        ax.set_ylabel("Altitude [km]")
-        ax.set_title("Altitude of the vehicle and the spent bodies")
-        ax.legend(loc="best")
-        paths.append(save_figure(figure, folder / "altitude.png"))
+        paths.append(_vehicle_and_bodies(
+            result, lambda f: f["time_s"], lambda f: f["altitude_m"] / 1e3,
+            ("Time [s]", "Altitude [km]", "Altitude of the vehicle and the spent bodies"),
+            folder / "altitude.png",
+        ))  # fmt: skip
         paths += _more_figures(result, folder)
     return paths
+
+
+def _vehicle_and_bodies(result: Result, x: Callable[[pd.DataFrame], Any],
+                        y: Callable[[pd.DataFrame], Any], labels: tuple[str, str, str],
+                        path: Path) -> Path:  # fmt: skip
+    """``y`` against ``x`` (functions of a trajectory frame) for the vehicle and every
+    spent body, labelled ``(x label, y label, title)``; the figure saved at ``path``."""
+    figure, ax = new_figure()
+    t = result.trajectory
+    ax.plot(x(t), y(t), color=TRAJECTORY_COLOR, label="vehicle")
+    for body in mission_bodies(result):
+        ax.plot(x(body.trajectory), y(body.trajectory), color=body.color,
+                linestyle=BODY_LINESTYLE, label=body.name)  # fmt: skip
+    ax.set_xlabel(labels[0])
+    ax.set_ylabel(labels[1])
+    ax.set_title(labels[2])
+    ax.legend(loc="best")
+    return save_figure(figure, path)
 
 
 def _ground_range_km(frame: pd.DataFrame, origin: tuple[float, float]) -> np.ndarray:
@@ -129,30 +142,17 @@ def _more_figures(result: Result, folder: Path) -> list[Path]:
 
     first = t.iloc[0]
     origin = (math.radians(first["latitude_deg"]), math.radians(first["longitude_deg"]))
-    figure, ax = new_figure()
-    ax.plot(_ground_range_km(t, origin), t["altitude_m"] / 1e3, color=TRAJECTORY_COLOR,
-            label="vehicle")  # fmt: skip
-    for body in mission_bodies(result):
-        frame = body.trajectory
-        ax.plot(_ground_range_km(frame, origin), frame["altitude_m"] / 1e3,
-                color=body.color, linestyle=BODY_LINESTYLE, label=body.name)  # fmt: skip
-    ax.set_xlabel("Ground range from the pad [km]")
-    ax.set_ylabel("Altitude [km]")
-    ax.set_title("Altitude against range, vehicle and spent bodies")
-    ax.legend(loc="best")
-    paths.append(save_figure(figure, folder / "altitude_range.png"))
-
-    figure, ax = new_figure()
-    ax.plot(t["time_s"], t["velocity_mps"] / 1e3, color=TRAJECTORY_COLOR, label="vehicle")
-    for body in mission_bodies(result):
-        frame = body.trajectory
-        ax.plot(frame["time_s"], frame["velocity_mps"] / 1e3, color=body.color,
-                linestyle=BODY_LINESTYLE, label=body.name)  # fmt: skip
-    ax.set_xlabel("Time [s]")
-    ax.set_ylabel("Earth-relative speed [km/s]")
-    ax.set_title("Speed of the vehicle and the spent bodies")
-    ax.legend(loc="best")
-    paths.append(save_figure(figure, folder / "velocity.png"))
+    paths.append(_vehicle_and_bodies(
+        result, lambda f: _ground_range_km(f, origin), lambda f: f["altitude_m"] / 1e3,
+        ("Ground range from the pad [km]", "Altitude [km]",
+         "Altitude against range, vehicle and spent bodies"),
+        folder / "altitude_range.png",
+    ))  # fmt: skip
+    paths.append(_vehicle_and_bodies(
+        result, lambda f: f["time_s"], lambda f: f["velocity_mps"] / 1e3,
+        ("Time [s]", "Earth-relative speed [km/s]", "Speed of the vehicle and the spent bodies"),
+        folder / "velocity.png",
+    ))  # fmt: skip
 
     if "temperature_K" in t:
         paths.append(_temperature_figure(t, folder))
