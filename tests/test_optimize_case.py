@@ -133,6 +133,16 @@ BAD = [
         "a phase of this case: coast",
     ),
     (
+        SMALL + '[[optimize.durations]]\nname = "all"\nphases = ["coast", "burn"]\nduration = "1 s"\n',
+        "optimize.durations[0].phases",
+        "phases of this case: coast",
+    ),
+    (
+        SMALL + '[[optimize.durations]]\nname = "all"\nphases = ["coast"]\nduration = ["9 s", "1 s"]\n',
+        "optimize.durations[0].duration",
+        "lower <= upper",
+    ),
+    (
         SMALL + '[optimize.orbit]\naltitude = "-10 km"\n',
         "optimize.orbit.altitude",
         "above the surface",

@@ -60,3 +60,37 @@ def test_multiple_shooting_and_collocation_agree_on_the_sizing_case() -> None:
     assert 52.0 <= orbit["inclination_deg"] < 52.5
     for row in shooting["constraints"]:  # 2000 K, 6 g, at the nodes (IPOPT's tolerance)
         assert row["max"] <= row["limit"] * (1 + 1e-6), row
+
+
+@pytest.mark.slow
+def test_sun_synchronous_sizing_flies_burn_coast_and_circularisation() -> None:
+    """``ssto-sso-sizing`` (seed sec. IV.II, the 150 t vehicle): the rocket mode as a burn,
+    a coast and the circularisation burn (seed sec. IV.I, Fig. 3), together within Table
+    1's 600 s; the engine re-simulates the collocation optimum closely."""
+    result = spaceflight.optimize("ssto-sso-sizing")
+    summary = result.summary
+    assert summary["converged"], result.failure
+    names = [p["name"] for p in summary["phases"]]
+    assert names == ["air_breathing", "rocket", "coast", "circularisation"]
+    rocket_mode = summary["phases"][-1]["end_time_s"] - summary["phases"][1]["start_time_s"]
+    assert 120.0 - 1e-6 <= rocket_mode <= 600.0 + 1e-6
+    coast = result.trajectory[result.trajectory["phase"] == "coast"]
+    assert coast["mass_kg"].max() - coast["mass_kg"].min() < 1e-6
+    orbit = summary["orbit"]
+    assert orbit["semi_major_axis_m"] == pytest.approx(EQUATORIAL_RADIUS + 200e3, abs=1.0)
+    assert orbit["eccentricity"] < 1e-6
+    # retrograde sun-synchronous at 200 km: 96.33 deg (Vallado eqs. 9-41, 9-42)
+    assert orbit["inclination_deg"] == pytest.approx(96.33, abs=0.01)
+    # the trend of the seed: the SSO vehicle / the low-inclination one, 147,650 / 90,035
+    # = 1.640; ours against the low-inclination vehicle shipped in ssto-payload-sweep
+    # (our ssto-sizing optimum): measured 93,329 / 56,534 = 1.651. Tolerance: the
+    # issue's 20 % on the seed's magnitudes and trends.
+    low = spaceflight.load_case("ssto-payload-sweep").optimize.parameters.initial_mass.guess
+    ratio = summary["parameters"]["initial_mass_kg"] / low
+    assert ratio == pytest.approx(147_650 / 90_035, rel=0.2)
+    # the engine flies the optimum (measured 165 m, 1.56 m/s over 768 s; one rocket phase
+    # with the cut-off inside a segment: 412 km, 124 m/s)
+    resim = summary["resimulation"]
+    assert resim["max_position_error_m"] < 500.0 and resim["max_velocity_error_mps"] < 3.0
+    for row in summary["constraints"]:  # 2000 K, 6 g, at the nodes (IPOPT's tolerance)
+        assert row["max"] <= row["limit"] * (1 + 1e-6), row

@@ -273,6 +273,23 @@ class LinkSpec(CaseModel):
     jumps: VariableValues = VariableValues()
 
 
+class DurationSpec(CaseModel):
+    """The summed duration of ``phases`` bounded by ``duration`` (a value or
+    ``[lower, upper]``, s): a flight mode split into burn and coast phases that together
+    last at most as long as the mode's one phase would (seed 003 Table 1)."""
+
+    name: str
+    phases: Annotated[list[str], Field(min_length=1)]
+    duration: Annotated[float, Unit("s")] | Annotated[list[float], Unit("s")]
+
+    @model_validator(mode="after")
+    def _check(self) -> DurationSpec:
+        d = self.duration if isinstance(self.duration, list) else [self.duration] * 2
+        if len(d) != 2 or d[0] > d[1] or d[0] < 0:
+            raise FieldError("duration", "a value or [lower, upper], 0 <= lower <= upper", d)
+        return self
+
+
 class OrbitSpec(CaseModel):
     """Target orbit at the end of phase ``phase`` (default: the last).
 
@@ -323,11 +340,13 @@ class SolverSpec(CaseModel):
 
 
 class OptimizeSection(CaseModel):
-    """The ``[optimize]`` section: parameters, phases, links, orbit, objective, solver."""
+    """The ``[optimize]`` section: parameters, phases, links, summed-duration limits,
+    orbit, objective, solver."""
 
     parameters: Parameters = Parameters()
     phases: Annotated[list[PhaseSpec], Field(min_length=1)]
     links: list[LinkSpec] | None = None
+    durations: list[DurationSpec] = []
     orbit: OrbitSpec | None = None
     objective: ObjectiveSpec
     solver: SolverSpec = SolverSpec()
@@ -343,6 +362,10 @@ class OptimizeSection(CaseModel):
             for key, value in (("from", link.source), ("to", link.target)):
                 if value not in names:
                     raise FieldError(f"links[{i}].{key}", f"a phase of this case: {known}", value)
+        for i, limit in enumerate(self.durations):
+            for name in limit.phases:
+                if name not in names:
+                    raise FieldError(f"durations[{i}].phases", f"phases of this case: {known}", name)
         for key, spec in (("orbit", self.orbit), ("objective", self.objective)):
             if spec is not None and spec.phase is not None and spec.phase not in names:
                 raise FieldError(f"{key}.phase", f"a phase of this case: {known}", spec.phase)

@@ -14,6 +14,7 @@ mapping, key by key:
   s over the formula (:mod:`spaceflight.mission.expression`);
 * ``links`` -> :class:`~spaceflight.optimize.ocp.problem.Link` s with their jumps
   (default: continuity from each phase to the next); the switching times are free;
+* ``durations`` -> :class:`~spaceflight.optimize.ocp.problem.DurationLimit` s;
 * ``orbit`` -> :func:`~spaceflight.optimize.ocp.boundary.circular_orbit` of radius
   ``equatorial radius + altitude`` from the Earth-fixed state, with the inclination or
   the sun-synchronous inclination (:func:`~spaceflight.optimize.ocp.boundary.
@@ -48,6 +49,7 @@ from spaceflight.optimize.ocp.errors import ProblemError
 from spaceflight.optimize.ocp.functions import phase_point
 from spaceflight.optimize.ocp.problem import (
     Constraint,
+    DurationLimit,
     HermiteSimpson,
     Link,
     Mayer,
@@ -273,6 +275,9 @@ def build_problem(case: OptimizeCase) -> Problem:
         _parameters(case),
         links,
         case.name.replace("-", "_"),
+        tuple(
+            DurationLimit(d.name, tuple(d.phases), _pair(d.duration)) for d in section.durations
+        ),
     )
     _check_names(problem, case)
     return problem

@@ -12,6 +12,7 @@ of seed 003 sec. III.III.
 from spaceflight.optimize.ocp.expressions import ExpressionDynamics
 from spaceflight.optimize.ocp.problem import (
     Constraint,
+    DurationLimit,
     HermiteSimpson,
     Lagrange,
     Link,
@@ -27,6 +28,7 @@ from spaceflight.optimize.ocp.solve import SolverOptions, solve, transcribe
 
 __all__ = [
     "Constraint",
+    "DurationLimit",
     "ExpressionDynamics",
     "HermiteSimpson",
     "Lagrange",

@@ -9,7 +9,9 @@ transcription that turns it into an NLP. Static parameters (the initial mass, a 
 scale factor) are free variables shared by all phases: a dynamics parameter with the
 same name takes the static parameter's value. :class:`Link` s join phases: continuity
 of every common state by default, declared jumps (a mass drop at staging) in between; a
-phase begins when the phase it is linked from ends, so switching times are free.
+phase begins when the phase it is linked from ends, so switching times are free. A
+:class:`DurationLimit` bounds the summed duration of several phases (a flight mode split
+into burn and coast phases that together may last at most so long).
 
 The objective is a sum of Mayer terms (a function of a phase's initial or final point)
 and Lagrange terms (the integral of a function over a phase), minimised or maximised:
@@ -201,6 +203,27 @@ class Link:
 
 
 @dataclass(frozen=True)
+class DurationLimit:
+    """Bounds on the summed duration of several phases.
+
+    .. math:: T_{lo} \\le \\sum_{k \\in phases} (t_{f,k} - t_{0,k}) \\le T_{hi}
+
+    Parameters
+    ----------
+    name : str
+        Name of the constraint row (in violations: ``durations.NAME``).
+    phases : tuple of str
+        Phase names.
+    duration : float or (float, float)
+        The summed duration, fixed or its bounds, [s].
+    """
+
+    name: str
+    phases: tuple[str, ...]
+    duration: Bound
+
+
+@dataclass(frozen=True)
 class Mayer:
     """Mayer term: ``function`` at the ``at`` end of phase ``phase``."""
 
@@ -248,6 +271,8 @@ class Problem:
     links : tuple of Link or None
         Phase linkage; None: each phase linked to the next with continuity.
     name : str
+    durations : tuple of DurationLimit
+        Bounds on summed phase durations.
     """
 
     phases: tuple[Phase, ...]
@@ -255,6 +280,7 @@ class Problem:
     parameters: Layout = field(default_factory=Layout)
     links: tuple[Link, ...] | None = None
     name: str = "problem"
+    durations: tuple[DurationLimit, ...] = ()
 
     def phase(self, name: str) -> Phase:
         """The phase called ``name``."""

@@ -1,7 +1,8 @@
 """Transcribe a problem into one NLP and solve it with IPOPT.
 
 :func:`transcribe` builds the NLP: the static parameters, each phase's start time (the
-first phase) and duration, the phase's own transcription
+first phase) and duration (and the rows bounding summed durations), the phase's own
+transcription
 (:class:`~spaceflight.optimize.ocp.problem.MultipleShooting`, ``Radau`` or
 ``HermiteSimpson``), its path and boundary rows, the linkage rows and the objective, all
 as CasADi expressions of the very Functions the simulator integrates. :func:`solve` hands
@@ -224,6 +225,11 @@ def transcribe(problem: Problem, guess: Solution | None = None) -> Transcribed:
                 hi,
                 b.scales.get(name, b.dynamics.state.variable(name).scale),
             )
+    for limit in problem.durations:
+        lo, hi = bound_pair(limit.duration)
+        total = sum(durations[by_name[name]] for name in limit.phases)
+        scale = max(abs(hi) if math.isfinite(hi) else abs(lo), 1.0)
+        nlp.constrain(f"durations.{limit.name}", total, lo, hi, scale)
     vectors = nlp.vectors()
     f = objective / problem.objective.scale
     extract = ca.Function("extract", [vectors["w"]], _extract_outputs(grids, s, t0s, durations))

@@ -126,6 +126,13 @@ def validate_problem(problem: Problem) -> None:
     for name in names[1:]:
         if targets.get(name, 0) != 1:
             issues.append(("links", name, f"exactly one link into phase {name!r}"))
+    for k, limit in enumerate(problem.durations):
+        for name in limit.phases:
+            if name not in names:
+                issues.append((f"durations[{k}].phases", name, allowed))
+        if not limit.phases:
+            issues.append((f"durations[{k}].phases", (), "at least one phase"))
+        _check_bound(issues, f"durations[{k}].duration", limit.duration)
     if not problem.objective.terms:
         issues.append(("objective.terms", (), "at least one Mayer or Lagrange term"))
     for k, term in enumerate(problem.objective.terms):
