@@ -273,3 +273,39 @@ def test_sweep_warm_starts_each_point_from_its_neighbour_in_value_order(
     assert "guess_sample" not in cold and cold["converged"].all()
     # the optimum's orbit and parameters are columns of the runs (Figs. 1-2 read them)
     assert "orbit_characteristic_energy_m2_s2" in cold
+
+
+def test_a_warm_start_that_fails_is_solved_again_from_the_case_guess(monkeypatch) -> None:
+    """A warm-started point that does not converge is solved from the case's own guess
+    (``warm_start_failed``), and the next point starts from that solution."""
+    import types
+
+    import numpy as np
+
+    from spaceflight.runners import campaign_tasks as ct
+
+    calls: list[tuple[float, object]] = []
+
+    def fake_run_one(case, targets, values, guess=None):
+        value = float(values[0])
+        calls.append((value, guess))
+        # the 2nd point fails when warm-started, converges from the case's guess
+        success = not (value == 2.0 and guess is not None)
+        solution = types.SimpleNamespace(success=success, value=value)
+        return {"converged": success}, solution
+
+    monkeypatch.setattr(ct, "_run_one", fake_run_one)
+    monkeypatch.setattr(ct, "takes_guess", lambda case: True)
+    task = ct.BlockTask(
+        case=None, targets=(), block=0, samples=np.array([10, 11, 12]),
+        values=np.array([[3.0], [1.0], [2.0]]), warm_start=True,
+    )  # fmt: skip
+    rows = ct._per_sample_rows(task)
+    # solved in value order 1, 2 (warm, fails; again from the guess), 3 (from 2's solution)
+    assert [(v, None if g is None else g.value) for v, g in calls] == [
+        (1.0, None), (2.0, 1.0), (2.0, None), (3.0, 2.0),
+    ]  # fmt: skip
+    by_value = dict(zip([3.0, 1.0, 2.0], rows, strict=True))
+    assert by_value[2.0] == {"converged": True, "guess_sample": -1, "warm_start_failed": True}
+    assert by_value[3.0]["guess_sample"] == 12 and not by_value[3.0]["warm_start_failed"]
+    assert by_value[1.0]["guess_sample"] == -1 and not by_value[1.0]["warm_start_failed"]

@@ -13,8 +13,10 @@ Warm start (a sweep's ``warm_start``): when the kind's runner takes a ``guess`` 
 samples are solved in order of their swept values (lexicographic, the first key first)
 and each is started from the solution of the previous converged sample of the block
 (its states, controls, durations and, when the transcription is the same, its
-primal-dual point); the rows say which (``guess_sample``, -1: the case's own guess).
-Blocks are independent: the first sample of each block starts from the case's guess.
+primal-dual point); the rows say which (``guess_sample``, -1: the case's own guess). A
+warm-started sample that does not converge is solved again from the case's guess
+(``warm_start_failed`` true in its row), so one bad neighbour does not spoil the rest of
+the block. Blocks are independent: the first sample of each block starts from the case's guess.
 
 Samples that change case keys run on CasADi's virtual machine (no C library per
 sample). Each worker process keeps the compiled batches it built (at most
@@ -224,21 +226,36 @@ def solve_order(values: np.ndarray) -> np.ndarray:
     return np.lexsort(v.T[::-1]) if v.size else np.arange(len(v))
 
 
+def _attempt(task: BlockTask, values: np.ndarray, guess: Any) -> tuple[dict, Any]:
+    """One sample's row and solution; a run that raises is a row with its message."""
+    try:
+        return _run_one(task.case, task.targets, values, guess)
+    except Exception as error:  # noqa: BLE001 - recorded per sample, block goes on
+        return {"end_event": "failure", "failure": f"{type(error).__name__}: {error}"}, None
+
+
+def _converged(solution: Any) -> bool:
+    return solution is not None and bool(getattr(solution, "success", False))
+
+
 def _per_sample_rows(task: BlockTask) -> list[dict[str, Any]]:
+    """The block's rows; warm-started in order of the values when the kind takes a
+    guess, and a warm start that does not converge solved again from the case's guess
+    (``warm_start_failed`` in the row)."""
     values = np.atleast_2d(task.values)
     warm = task.warm_start and takes_guess(task.case)
     order = solve_order(values) if warm else np.arange(len(values))
     rows: list[dict[str, Any]] = [{} for _ in range(len(values))]
     guess, source = None, -1
     for k in order:
-        try:
-            row, solution = _run_one(task.case, task.targets, values[k], guess)
-        except Exception as error:  # noqa: BLE001 - recorded per sample, block goes on
-            row = {"end_event": "failure", "failure": f"{type(error).__name__}: {error}"}
-            solution = None
+        row, solution = _attempt(task, values[k], guess)
         if warm:
-            row["guess_sample"] = source
-            if solution is not None and getattr(solution, "success", False):
+            retry = guess is not None and not _converged(solution)
+            if retry:
+                row, solution = _attempt(task, values[k], None)
+            row["guess_sample"] = -1 if retry else source
+            row["warm_start_failed"] = retry
+            if _converged(solution):
                 guess, source = solution, int(task.samples[k])
         rows[k] = row
     return rows
