@@ -180,3 +180,30 @@ def test_common_interface(model) -> None:
     assert float(model.expressions(0.0)["density"]) == pytest.approx(
         state["density"][0, 0], rel=1e-12
     )
+
+
+def test_smooth_isa_stays_on_the_layers_and_rounds_their_corners() -> None:
+    """``ISA(smooth=True)``: within 0.06 K, 0.04 m/s, 2e-6 (pressure) and 3e-4 (density)
+    of the exact layers (ISO 2533:1975) below the top, and differentiable at the layer
+    bases, where the exact layers' temperature gradient jumps (Table 4: +1.0 to
+    +2.8 K/km' at 32 km')."""
+    import casadi as ca
+
+    exact, smooth = ISA(geopotential_input=True), ISA(geopotential_input=True, smooth=True)
+    h = np.linspace(-4900.0, 84850.0, 100_001)
+    a, b = exact.evaluate(h), smooth.evaluate(h)
+    assert np.max(np.abs(a["temperature"] - b["temperature"])) < 0.06
+    assert np.max(np.abs(a["speed_of_sound"] - b["speed_of_sound"])) < 0.04
+    assert np.max(np.abs(b["pressure"] / a["pressure"] - 1.0)) < 2e-6
+    assert np.max(np.abs(b["density"] / a["density"] - 1.0)) < 3e-4
+    # the cut-off of the SSTO study is kept
+    assert smooth.evaluate(84853.0)["density"] == 0.0
+    # the temperature's slope: a jump of 1.8 K/km' at 32 km' in the exact layers, none
+    # in the smooth variant (its slope changes over the 100 m' node spacing)
+    x = ca.SX.sym("h")
+    for model, jump in ((exact, 1.8e-3), (smooth, 0.0)):
+        slope = ca.Function("dT", [x], [ca.jacobian(model.expressions(x)["temperature"], x)])
+        left, right = float(slope(32000.0 - 1e-3)), float(slope(32000.0 + 1e-3))
+        assert right - left == pytest.approx(jump, abs=1e-5)
+    with pytest.raises(ValueError, match="ISA.smooth must be a bool"):
+        ISA(smooth="yes")  # type: ignore[arg-type]

@@ -83,7 +83,8 @@ def ssto_model(
     vehicle : SSTOVehicle
         Reference area [m^2], nose radius [m], emissivity, thrust offset [rad].
     interpolation : {"linear", "smooth"}
-        Of the aerodynamic table; ``"smooth"`` (twice differentiable) for IPOPT.
+        Of the aerodynamic table and the atmosphere's layers; ``"smooth"`` (twice
+        differentiable: B-splines, ``ISA(smooth=True)``) for IPOPT.
     gravity, shape
         Environment (defaults: the study's).
     **air_breathing
@@ -123,7 +124,7 @@ def ssto_model(
         gravity=gravity,
         shape=shape,
         rotation_rate=EARTH_ROTATION_RATE,
-        atmosphere=ISA(),
+        atmosphere=ISA(smooth=interpolation == "smooth"),
         aero=aero,
         reference_area=vehicle.reference_area,
         heat_flux=heat_flux,
