@@ -198,6 +198,11 @@ def test_smooth_isa_stays_on_the_layers_and_rounds_their_corners() -> None:
     assert np.max(np.abs(b["density"] / a["density"] - 1.0)) < 3e-4
     # the cut-off of the SSTO study is kept
     assert smooth.evaluate(84853.0)["density"] == 0.0
+    # down to the model's lower limit (-5 km geometric), as the exact layers
+    low = ISA(smooth=True).limits[0]
+    lo_exact, lo_smooth = ISA().evaluate(low), ISA(smooth=True).evaluate(low)
+    for name in ("temperature", "pressure", "density"):
+        assert lo_smooth[name] == pytest.approx(lo_exact[name], rel=3e-4), name
     # the temperature's slope: a jump of 1.8 K/km' at 32 km' in the exact layers, none
     # in the smooth variant (its slope changes over the 100 m' node spacing)
     x = ca.SX.sym("h")

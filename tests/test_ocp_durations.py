@@ -39,7 +39,12 @@ def _double_integrator() -> ExpressionDynamics:
     )
 
 
-def _problem(method, durations=(DurationLimit("total", ("first", "second"), T),)) -> Problem:
+TOTAL = (DurationLimit("total", ("first", "second"), T),)
+
+
+def _problem(
+    method: HermiteSimpson | Radau, durations: tuple[DurationLimit, ...] = TOTAL
+) -> Problem:
     dyn = _double_integrator()
     first = Phase("first", dyn, (0.2, 5.0), initial={"x": 0.0, "v": 0.0}, method=method,
                   duration_guess=0.8)  # fmt: skip
@@ -62,15 +67,31 @@ def test_summed_duration_fixes_the_total_time(method) -> None:
 
 
 def test_an_upper_bound_on_the_total_is_active_and_without_it_time_runs_out() -> None:
-    bounded = solve(_problem(HermiteSimpson(10), (DurationLimit("total", ("first", "second"),
-                                                                (0.0, T)),)))  # fmt: skip
+    limit = DurationLimit("total", ("first", "second"), (0.0, T))
+    bounded = solve(_problem(HermiteSimpson(10), (limit,)))
+    assert bounded.success, bounded.status
     assert bounded.objective == pytest.approx(1.5, rel=1e-6)
     free = solve(_problem(HermiteSimpson(10), ()))
-    # both phases at their 5 s bounds: 12 / 10^3
+    assert free.success, free.status
+    # both phases at their 5 s bounds (to IPOPT's interior-point distance from a bound,
+    # measured 1.7e-6 s): 12 / 10^3
+    for phase in free.phases:
+        assert phase.end_time - phase.start_time == pytest.approx(5.0, abs=1e-5)
     assert free.objective == pytest.approx(12.0 * D**2 / 10.0**3, rel=1e-5)
 
 
-def test_a_limit_on_an_unknown_phase_is_named() -> None:
-    problem = _problem(HermiteSimpson(4), (DurationLimit("total", ("first", "third"), T),))
-    with pytest.raises(ProblemError, match=r"durations\[0\]\.phases"):
-        solve(problem)
+@pytest.mark.parametrize(
+    ("limits", "key"),
+    [
+        ((DurationLimit("total", ("first", "third"), T),), r"durations\[0\]\.phases"),
+        ((DurationLimit("total", ("first", "first"), T),), r"durations\[0\]\.phases"),
+        (TOTAL + TOTAL, r"durations\[1\]\.name"),
+        ((DurationLimit("total", ("first",), (-float("inf"), float("inf"))),),
+         r"durations\[0\]\.duration"),
+        ((DurationLimit("total", ("first",), (3.0, 1.0)),), r"durations\[0\]\.duration"),
+    ],
+    ids=["unknown phase", "phase twice", "name twice", "unbounded", "lower above upper"],
+)  # fmt: skip
+def test_a_bad_limit_is_named(limits: tuple[DurationLimit, ...], key: str) -> None:
+    with pytest.raises(ProblemError, match=key):
+        solve(_problem(HermiteSimpson(4), limits))

@@ -133,12 +133,20 @@ BAD = [
         "a phase of this case: coast",
     ),
     (
-        SMALL + '[[optimize.durations]]\nname = "all"\nphases = ["coast", "burn"]\nduration = "1 s"\n',
+        SMALL
+        + '[[optimize.durations]]\nname = "all"\nphases = ["coast", "burn"]\nduration = "1 s"\n',
         "optimize.durations[0].phases",
         "phases of this case: coast",
     ),
     (
-        SMALL + '[[optimize.durations]]\nname = "all"\nphases = ["coast"]\nduration = ["9 s", "1 s"]\n',
+        SMALL
+        + '[[optimize.durations]]\nname = "all"\nphases = ["coast", "coast"]\nduration = "1 s"\n',
+        "optimize.durations[0].phases[1]",
+        "each phase once",
+    ),
+    (
+        SMALL
+        + '[[optimize.durations]]\nname = "all"\nphases = ["coast"]\nduration = ["9 s", "1 s"]\n',
         "optimize.durations[0].duration",
         "lower <= upper",
     ),
@@ -277,7 +285,9 @@ def test_sweep_warm_starts_each_point_from_its_neighbour_in_value_order(
 
 def test_a_warm_start_that_fails_is_solved_again_from_the_case_guess(monkeypatch) -> None:
     """A warm-started point that does not converge is solved from the case's own guess
-    (``warm_start_failed``), and the next point starts from that solution."""
+    (``warm_start_failed``, with the failed attempt's iterations and failure), and the
+    next point starts from that solution; a retry that fails too, or a warm attempt that
+    raises, leaves the chain on the last converged solution."""
     import types
 
     import numpy as np
@@ -288,24 +298,37 @@ def test_a_warm_start_that_fails_is_solved_again_from_the_case_guess(monkeypatch
 
     def fake_run_one(case, targets, values, guess=None):
         value = float(values[0])
-        calls.append((value, guess))
-        # the 2nd point fails when warm-started, converges from the case's guess
-        success = not (value == 2.0 and guess is not None)
+        calls.append((value, None if guess is None else guess.value))
+        if value == 4.0 and guess is not None:
+            raise RuntimeError("warm attempt raised")
+        # 2: fails warm, converges cold; 3: fails both ways; 4: raises warm, converges cold
+        success = not ((value == 2.0 and guess is not None) or value == 3.0)
         solution = types.SimpleNamespace(success=success, value=value)
-        return {"converged": success}, solution
+        row = {"converged": success, "iterations": 7 if guess is not None else 5}
+        row["failure"] = None if success else "IPOPT did not converge"
+        return row, solution
 
     monkeypatch.setattr(ct, "_run_one", fake_run_one)
     monkeypatch.setattr(ct, "takes_guess", lambda case: True)
     task = ct.BlockTask(
-        case=None, targets=(), block=0, samples=np.array([10, 11, 12]),
-        values=np.array([[3.0], [1.0], [2.0]]), warm_start=True,
+        case=None, targets=(), block=0, samples=np.array([10, 11, 12, 13, 14]),
+        values=np.array([[3.0], [1.0], [2.0], [5.0], [4.0]]), warm_start=True,
     )  # fmt: skip
     rows = ct._per_sample_rows(task)
-    # solved in value order 1, 2 (warm, fails; again from the guess), 3 (from 2's solution)
-    assert [(v, None if g is None else g.value) for v, g in calls] == [
-        (1.0, None), (2.0, 1.0), (2.0, None), (3.0, 2.0),
+    # value order 1, 2 (warm fails; cold), 3 (from 2: fails; cold fails), 4 (from 2:
+    # raises; cold), 5 (from 4)
+    assert calls == [
+        (1.0, None), (2.0, 1.0), (2.0, None), (3.0, 2.0), (3.0, None), (4.0, 2.0),
+        (4.0, None), (5.0, 4.0),
     ]  # fmt: skip
-    by_value = dict(zip([3.0, 1.0, 2.0], rows, strict=True))
-    assert by_value[2.0] == {"converged": True, "guess_sample": -1, "warm_start_failed": True}
-    assert by_value[3.0]["guess_sample"] == 12 and not by_value[3.0]["warm_start_failed"]
+    by_value = dict(zip([3.0, 1.0, 2.0, 5.0, 4.0], rows, strict=True))
     assert by_value[1.0]["guess_sample"] == -1 and not by_value[1.0]["warm_start_failed"]
+    two = by_value[2.0]
+    assert two["converged"] and two["guess_sample"] == -1 and two["warm_start_failed"]
+    assert two["warm_start_iterations"] == 7
+    assert two["warm_start_failure"] == "IPOPT did not converge"
+    assert not by_value[3.0]["converged"] and by_value[3.0]["warm_start_failed"]
+    four = by_value[4.0]
+    assert four["converged"] and four["warm_start_failed"]
+    assert "warm attempt raised" in four["warm_start_failure"]
+    assert by_value[5.0]["guess_sample"] == 14 and not by_value[5.0]["warm_start_failed"]

@@ -33,9 +33,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
-
 from functools import lru_cache
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -103,7 +102,7 @@ class ISA(AtmosphereModel):
         geopotential = altitude if self.geopotential_input else geopotential_altitude(altitude)
         if self.smooth:
             t_spline, log_p_spline = _smooth_layers()
-            below = ca.fmin(geopotential, ISA_TOP_GEOPOTENTIAL_ALTITUDE)
+            below = ca.fmax(ca.fmin(geopotential, ISA_TOP_GEOPOTENTIAL_ALTITUDE), SMOOTH_BOTTOM)
             molecular_temperature, log_pressure = t_spline(below), log_p_spline(below)
         else:
             state = layer_state(geopotential)
@@ -128,14 +127,20 @@ class ISA(AtmosphereModel):
 
 #: Spacing of the smooth variant's interpolation nodes, geopotential [m']
 SMOOTH_NODE_SPACING = 100.0
+#: Lowest node of the smooth variant [m']: below the -5 km geometric limit (-5003.9 m')
+SMOOTH_BOTTOM = -6000.0
 
 
 @lru_cache(maxsize=1)
 def _smooth_layers() -> tuple[ca.Function, ca.Function]:
-    """Cubic B-splines of T_M [K] and ln(p/Pa) through the exact layers, -5 km' to the top."""
+    """Cubic B-splines of T_M [K] and ln(p/Pa) through the exact layers, -6 km' to the top
+    (a B-spline is zero outside its nodes: the caller clamps the altitude into them)."""
     nodes = np.unique(
         np.concatenate(
-            [np.arange(-5000.0, ISA_TOP_GEOPOTENTIAL_ALTITUDE, SMOOTH_NODE_SPACING), LAYER_BASES]
+            [
+                np.arange(SMOOTH_BOTTOM, ISA_TOP_GEOPOTENTIAL_ALTITUDE, SMOOTH_NODE_SPACING),
+                LAYER_BASES,
+            ]
         )
     )
     h = ca.SX.sym("h")

@@ -284,9 +284,18 @@ class DurationSpec(CaseModel):
 
     @model_validator(mode="after")
     def _check(self) -> DurationSpec:
+        if not _IDENTIFIER.match(self.name):
+            raise FieldError(
+                "name", "an identifier: a letter, then letters, digits or single underscores"
+            )
+        for i, name in enumerate(self.phases):
+            if name in self.phases[:i]:
+                raise FieldError(f"phases[{i}]", "each phase once", name)
         d = self.duration if isinstance(self.duration, list) else [self.duration] * 2
         if len(d) != 2 or d[0] > d[1] or d[0] < 0:
-            raise FieldError("duration", "a value or [lower, upper], 0 <= lower <= upper", d)
+            raise FieldError(
+                "duration", "a value or [lower, upper], 0 <= lower <= upper", self.duration
+            )
         return self
 
 
@@ -365,7 +374,11 @@ class OptimizeSection(CaseModel):
         for i, limit in enumerate(self.durations):
             for name in limit.phases:
                 if name not in names:
-                    raise FieldError(f"durations[{i}].phases", f"phases of this case: {known}", name)
+                    raise FieldError(
+                        f"durations[{i}].phases", f"phases of this case: {known}", name
+                    )
+            if limit.name in [d.name for d in self.durations[:i]]:
+                raise FieldError(f"durations[{i}].name", "a name not used before", limit.name)
         for key, spec in (("orbit", self.orbit), ("objective", self.objective)):
             if spec is not None and spec.phase is not None and spec.phase not in names:
                 raise FieldError(f"{key}.phase", f"a phase of this case: {known}", spec.phase)

@@ -235,13 +235,15 @@ def _attempt(task: BlockTask, values: np.ndarray, guess: Any) -> tuple[dict, Any
 
 
 def _converged(solution: Any) -> bool:
+    """True for a solution that reports success (an optimum IPOPT converged to)."""
     return solution is not None and bool(getattr(solution, "success", False))
 
 
 def _per_sample_rows(task: BlockTask) -> list[dict[str, Any]]:
     """The block's rows; warm-started in order of the values when the kind takes a
     guess, and a warm start that does not converge solved again from the case's guess
-    (``warm_start_failed`` in the row)."""
+    (``warm_start_failed`` in the row; the failed attempt's ``warm_start_iterations`` and
+    ``warm_start_failure``)."""
     values = np.atleast_2d(task.values)
     warm = task.warm_start and takes_guess(task.case)
     order = solve_order(values) if warm else np.arange(len(values))
@@ -252,7 +254,10 @@ def _per_sample_rows(task: BlockTask) -> list[dict[str, Any]]:
         if warm:
             retry = guess is not None and not _converged(solution)
             if retry:
+                failed = row
                 row, solution = _attempt(task, values[k], None)
+                row["warm_start_iterations"] = failed.get("iterations")
+                row["warm_start_failure"] = failed.get("failure")
             row["guess_sample"] = -1 if retry else source
             row["warm_start_failed"] = retry
             if _converged(solution):

@@ -228,7 +228,8 @@ def transcribe(problem: Problem, guess: Solution | None = None) -> Transcribed:
     for limit in problem.durations:
         lo, hi = bound_pair(limit.duration)
         total = sum(durations[by_name[name]] for name in limit.phases)
-        scale = max(abs(hi) if math.isfinite(hi) else abs(lo), 1.0)
+        finite = [abs(b) for b in (hi, lo) if math.isfinite(b) and b != 0.0]
+        scale = finite[0] if finite else 1.0
         nlp.constrain(f"durations.{limit.name}", total, lo, hi, scale)
     vectors = nlp.vectors()
     f = objective / problem.objective.scale

@@ -127,12 +127,20 @@ def validate_problem(problem: Problem) -> None:
         if targets.get(name, 0) != 1:
             issues.append(("links", name, f"exactly one link into phase {name!r}"))
     for k, limit in enumerate(problem.durations):
+        key = f"durations[{k}]"
         for name in limit.phases:
             if name not in names:
-                issues.append((f"durations[{k}].phases", name, allowed))
-        if not limit.phases:
-            issues.append((f"durations[{k}].phases", (), "at least one phase"))
-        _check_bound(issues, f"durations[{k}].duration", limit.duration)
+                issues.append((f"{key}.phases", name, allowed))
+        if not limit.phases or len(set(limit.phases)) != len(limit.phases):
+            issues.append((f"{key}.phases", limit.phases, "one or more phases, each once"))
+        if limit.name in [d.name for d in problem.durations[:k]]:
+            issues.append((f"{key}.name", limit.name, "a name not used by another limit"))
+        before = len(issues)
+        _check_bound(issues, f"{key}.duration", limit.duration)
+        if len(issues) == before and not any(
+            math.isfinite(b) for b in bound_pair(limit.duration)
+        ):
+            issues.append((f"{key}.duration", limit.duration, "a finite lower or upper bound"))
     if not problem.objective.terms:
         issues.append(("objective.terms", (), "at least one Mayer or Lagrange term"))
     for k, term in enumerate(problem.objective.terms):
