@@ -50,7 +50,9 @@ def _problem(
                   duration_guess=0.8)  # fmt: skip
     second = Phase("second", dyn, (0.2, 5.0), final={"x": D, "v": 0.0}, method=method,
                    duration_guess=1.5)  # fmt: skip
-    energy = lambda q: q["u"] ** 2  # noqa: E731
+    def energy(q):
+        return q["u"] ** 2
+
     objective = Objective((Lagrange("first", energy), Lagrange("second", energy)))
     return Problem((first, second), objective, durations=durations, name="double")
 
