@@ -36,8 +36,16 @@ def _finish(figure, panels, right_tag: str, title: str, path: Path) -> Path:  # 
     return save_figure(figure, Path(path))
 
 
-def _c3(series: EnergySeries):  # noqa: ANN202 - a NumPy array
-    return series.table["c3_m2_s2"].to_numpy() * 1e-6
+def _curve(ax, series: EnergySeries, column: str, k: int, label: str) -> None:  # noqa: ANN001
+    """``series``' ``column`` against C3 [km^2/s^2] on ``ax``, in the k-th colour/marker."""
+    x = series.table["c3_m2_s2"].to_numpy() * 1e-6
+    ax.plot(x, series.table[column], color=_COLORS[k % 5], marker=_MARKERS[k % 5], label=label)
+
+
+def _panels():  # noqa: ANN202 - matplotlib Figure and two Axes
+    """The two side-by-side panels of Figs. 1-2."""
+    figure, (left, right) = new_figure(1, 2, figsize=(11.0, 5.0), margins=None)
+    return figure, left, right
 
 
 def plot_payload_energy(series: Sequence[EnergySeries], path: Path) -> Path:
@@ -56,14 +64,13 @@ def plot_payload_energy(series: Sequence[EnergySeries], path: Path) -> Path:
     pathlib.Path
     """
     with figure_style():
-        figure, (left, right) = new_figure(1, 2, figsize=(11.0, 5.0), margins=None)
+        figure, left, right = _panels()
         for k, s in enumerate(series):
-            color, marker = _COLORS[k % 5], _MARKERS[k % 5]
-            t = s.table
-            left.plot(_c3(s), t["payload_kg"], color=color, marker=marker, label=s.label)
-            right.plot(_c3(s), t["mass_fraction"], color=color, marker=marker, label=s.label)
-            if len(t):
-                right.axhline(float(t["dry_fraction"].iloc[0]), color=color, ls="--", lw=1.0)
+            _curve(left, s, "payload_kg", k, s.label)
+            _curve(right, s, "mass_fraction", k, s.label)
+            if len(s.table):
+                dry = float(s.table["dry_fraction"].iloc[0])
+                right.axhline(dry, color=_COLORS[k % 5], ls="--", lw=1.0)
         left.axhline(0.0, color="0.3", ls="--", lw=1.0, label="dry-mass limit")
         left.set_ylabel("payload (final minus dry mass) [kg]")
         right.set_ylabel("final mass fraction $m_f/m_0$ [-] (dashed: dry fraction)")
@@ -94,24 +101,12 @@ def plot_upper_stage_energy(
     pathlib.Path
     """
     with figure_style():
-        figure, (left, right) = new_figure(1, 2, figsize=(11.0, 5.0), margins=None)
+        figure, left, right = _panels()
         for k, s in enumerate(ssto):
-            left.plot(
-                _c3(s),
-                s.table["payload_kg"],
-                color=_COLORS[k % 5],
-                marker=_MARKERS[k % 5],
-                label=f"{s.label} (payload)",
-            )
+            _curve(left, s, "payload_kg", k, f"{s.label} (payload)")
         for j, s in enumerate(staged, start=len(ssto)):
             for ax in (left, right):
-                ax.plot(
-                    _c3(s),
-                    s.table["final_mass_kg"],
-                    color=_COLORS[j % 5],
-                    marker=_MARKERS[j % 5],
-                    label=s.label,
-                )
+                _curve(ax, s, "final_mass_kg", j, s.label)
         left.axhline(0.0, color="0.3", ls="--", lw=1.0, label="dry-mass limit")
         left.set_ylabel("mass delivered [kg]")
         right.set_ylabel("upper stage final mass [kg]")
